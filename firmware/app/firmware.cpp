@@ -95,14 +95,14 @@ void Firmware::run() {
       if (reader_.push(bytes[i])) handle(reader_.frame());
 }
 
-void Firmware::command(link::Type type, uint8_t status) {
+void Firmware::acknowledge(link::Type type, uint8_t status) {
   send(link::Ack{type, status});
 }
 
 void Firmware::handle(const link::Frame& frame) {
   if (!booted_) {
     // The reason went out as a text frame at boot; refuse everything after it.
-    command(frame.type, link::ack_status::not_now);
+    acknowledge(frame.type, link::ack_status::not_now);
     return;
   }
   const flight::FirmwareState state = machine_.state();
@@ -117,13 +117,13 @@ void Firmware::handle(const link::Frame& frame) {
       link::Start m;
       if (!link::decode(frame, m)) return;
       machine_.start();
-      return command(frame.type, link::ack_status::accepted);
+      return acknowledge(frame.type, link::ack_status::accepted);
     }
     case link::Type::stop: {
       link::Stop m;
       if (!link::decode(frame, m)) return;
       machine_.stop();
-      return command(frame.type, link::ack_status::accepted);
+      return acknowledge(frame.type, link::ack_status::accepted);
     }
     case link::Type::select_controller: {
       link::SelectController m;
@@ -131,19 +131,19 @@ void Firmware::handle(const link::Frame& frame) {
       const bool controller = m.index < image_.plugin_count &&
                               (image_.plugins[m.index].role == link::Role::controller ||
                                image_.plugins[m.index].role == link::Role::recovery_controller);
-      if (!controller) return command(frame.type, link::ack_status::unknown_controller);
+      if (!controller) return acknowledge(frame.type, link::ack_status::unknown_controller);
       // Swapping in flight would hand the new controller a stale dt and no bumpless transfer.
-      if (!before_flight) return command(frame.type, link::ack_status::not_now);
+      if (!before_flight) return acknowledge(frame.type, link::ack_status::not_now);
       active_index_ = m.index;
       active_controller_ = registry_.slot(m.index);
-      return command(frame.type, link::ack_status::accepted);
+      return acknowledge(frame.type, link::ack_status::accepted);
     }
     case link::Type::configure_telemetry: {
       link::ConfigureTelemetry m;
       if (!link::decode(frame, m)) return;
       telemetry_every_ = m.every_ticks;
       telemetry_mask_ = m.signal_mask;
-      return command(frame.type, link::ack_status::accepted);
+      return acknowledge(frame.type, link::ack_status::accepted);
     }
     default:
       return;  // not a request for the board: ignored

@@ -38,7 +38,7 @@ class Firmware {
   static void on_message(void* context, uint8_t plugin, gnc_log_level level, const char* text);
   void send_hello();
   void fly(const link::SensorFrame& frame);
-  void command(link::Type type, uint8_t status);
+  void acknowledge(link::Type type, uint8_t status);
   void send_telemetry(const link::MotorFrame& frame, float time_s);
   template <class Message>
   void send(const Message& message);

@@ -179,6 +179,11 @@ class LinkComputer final : public BoardComputer {
         throw Error(fmt::format("{}: the board did not boot: {}", scenario_.file.string(), boot_error_));
       throw;
     }
+    const link::BoardId expected =
+        image.board == Board::sitl ? link::BoardId::sitl : link::BoardId::qemu_an386;
+    if (hello.board != uint8_t(expected))
+      throw Error(fmt::format("the image answers as board {} where {} was started; rebuild it",
+                              hello.board, board_name(image.board)));
     if (hello.image_id != image.generated.image_id)
       throw Error(fmt::format("the board runs image {:08x} but {} generates {:08x}; rebuild it "
                               "with gnclab firmware build", hello.image_id,

@@ -65,6 +65,9 @@ endforeach()
 # track SITL within 5 cm; the lockstep UART carries about 80 ticks a second on this machine.
 gnc_firmware_test(pil_tracks_sitl.demo python3 "${here}/pil_tracks_sitl.py" $<TARGET_FILE:gnclab>
   ${demo} "${out}/demo" 15 0.05)
+# Both fly the demo's SITL image from out/demo/sitl: one at a time under ctest -j.
+set_tests_properties(firmware.pil_tracks_sitl.demo firmware.sitl_log_equals_simulator.demo
+  PROPERTIES RESOURCE_LOCK firmware_demo_sitl)
 # The Sim 3 plugin set boots on the Cortex-M4F (the LQR gain designed on the host), flies, and
 # its flight step stays within the 100,000-instruction budget.
 gnc_firmware_test(pil_step_budget.sim3 sh "${here}/pil_step_budget.sh" $<TARGET_FILE:gnclab>

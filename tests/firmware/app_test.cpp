@@ -89,7 +89,7 @@ link::SensorFrame sensors_at(uint32_t tick) {
 
 }  // namespace
 
-TEST_CASE("firmware app: boot announces the image, its plugins and its debug signals") {
+TEST_CASE("firmware app: boot announces the image with its plugins and debug signals") {
   const firmware::StaticImage image = image_with(plugins, 4, true);
   FakeHal hal;
   firmware::Firmware fw(hal, image);
@@ -112,7 +112,7 @@ TEST_CASE("firmware app: boot announces the image, its plugins and its debug sig
   for (float p : hal.motors) CHECK(p == 1000.0f);  // motors stopped from boot
 }
 
-TEST_CASE("firmware app: each sensor frame gets one motor frame; start arms the flight") {
+TEST_CASE("firmware app: each sensor frame gets one motor frame and start arms the flight") {
   const firmware::StaticImage image = image_with(plugins, 4, true);
   FakeHal hal;
   firmware::Firmware fw(hal, image);
@@ -134,7 +134,7 @@ TEST_CASE("firmware app: each sensor frame gets one motor frame; start arms the 
   CHECK(motors[9].estimate.pos_I_m[2] == 0.0f);
 }
 
-TEST_CASE("firmware app: select_controller picks a compiled-in controller, only before flight") {
+TEST_CASE("firmware app: select_controller picks a compiled-in controller only before flight") {
   const firmware::StaticImage image = image_with(plugins, 4, true);
   FakeHal hal;
   firmware::Firmware fw(hal, image);

@@ -32,7 +32,7 @@ TEST_CASE("firmware ESC: a request above the weakest motor's 230 gf is clipped t
   CHECK(out.clipped);
 }
 
-TEST_CASE("firmware ESC: armed commands saturate to [idle 15 %, 100 %]") {
+TEST_CASE("firmware ESC: armed commands saturate between idle 15 % and 100 %") {
   EscProfile strong = thesis_esc_profile;
   strong.weakest_max_g = 1000;  // let a request reach past 100 %
   const float thrust_N[4] = {0, 2 * newton_per_gram, 900 * newton_per_gram, -1};

@@ -29,7 +29,7 @@ std::size_t count(const std::string& text, const std::string& what) {
 
 }  // namespace
 
-TEST_CASE("firmware registry: the generated table holds exactly the scenario's plugins, in core order") {
+TEST_CASE("firmware registry: the generated table holds exactly the scenario's plugins in core order") {
   plugins::Registry registry = builtin_registry();
   const scenario::Scenario sc =
       scenario::load_scenario(GNCLAB_SOURCE_DIR "/scenarios/faults/faulty_esc_free_flight.toml", registry);
@@ -50,7 +50,7 @@ TEST_CASE("firmware registry: the generated table holds exactly the scenario's p
   CHECK(image.plugins_cmake.find("eigen3") != std::string::npos);  // the flight core needs it
 }
 
-TEST_CASE("firmware registry: parameters, vehicle and flight settings are baked bit-exactly") {
+TEST_CASE("firmware registry: parameters and vehicle and flight settings are baked bit-exactly") {
   plugins::Registry registry = builtin_registry();
   const scenario::Scenario sc =
       scenario::load_scenario(GNCLAB_SOURCE_DIR "/scenarios/demo/hover_waypoints.toml", registry);

@@ -192,7 +192,7 @@ TEST_CASE("firmware link: a decoder refuses a frame of another type") {
   CHECK(!link::decode(reader.frame(), stop));
 }
 
-TEST_CASE("firmware link: any one corrupted byte makes the frame rejected, never misread") {
+TEST_CASE("firmware link: any one corrupted byte makes the frame rejected and never misread") {
   link::MotorFrame m;
   m.signal_count = 3;
   m.estimate = ramp_state(0.5f);

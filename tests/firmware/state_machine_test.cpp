@@ -58,7 +58,7 @@ struct Rig {
 
 }  // namespace
 
-TEST_CASE("firmware state machine: calibrates, waits for start with the motors off, then flies from flight time 0") {
+TEST_CASE("firmware state machine: calibrates then waits for start with the motors off then flies from flight time 0") {
   Rig rig;
   CHECK(rig.machine.state() == FirmwareState::boot);
   for (uint32_t i = 0; i < 100; ++i) {
@@ -93,7 +93,7 @@ TEST_CASE("firmware state machine: a start during calibration flies on the first
   CHECK(test_plugins::last_time_s == 0.0f);
 }
 
-TEST_CASE("firmware state machine: stop shuts the motors down from any state, for good") {
+TEST_CASE("firmware state machine: stop shuts the motors down from any state for good") {
   for (uint32_t stop_at : {10u, 120u, 130u}) {
     Rig rig;
     rig.machine.start();
