@@ -5,11 +5,49 @@
 namespace gnc::sim {
 namespace {
 
+// sin and cos of the Euler angles [phi, theta, psi].
+struct EulerTrig {
+  double s[3], c[3];
+};
+
+EulerTrig euler_trig(const State& x) {
+  EulerTrig t;
+  for (int i = 0; i < 3; ++i) {
+    t.s[i] = std::sin(x[PHI + i]);
+    t.c[i] = std::cos(x[PHI + i]);
+  }
+  return t;
+}
+
+// The trig of the angles a + d from that of a, by the angle-addition formulas. An RK4 stage moves
+// the angles by h/2 or h times a rate (about 1e-3 rad), where the Taylor series of sin d and cos d
+// to d^7 and d^8 are exact to 6e-18 (|d| <= 0.05), three times cheaper than a sincos; larger
+// steps take the library's.
+EulerTrig shifted(const EulerTrig& a, const double* d) {
+  EulerTrig t;
+  for (int i = 0; i < 3; ++i) {
+    double sd, cd;
+    if (std::abs(d[i]) <= 0.05) {
+      const double d2 = d[i] * d[i];
+      // Horner form with the reciprocals folded in: multiplications, no divisions.
+      sd = d[i] * (1 - d2 * (1.0 / 6) * (1 - d2 * (1.0 / 20) * (1 - d2 * (1.0 / 42))));
+      cd = 1 - d2 * 0.5 * (1 - d2 * (1.0 / 12) * (1 - d2 * (1.0 / 30) * (1 - d2 * (1.0 / 56))));
+    } else {
+      sd = std::sin(d[i]);
+      cd = std::cos(d[i]);
+    }
+    t.s[i] = a.s[i] * cd + a.c[i] * sd;
+    t.c[i] = a.c[i] * cd - a.s[i] * sd;
+  }
+  return t;
+}
+
 // Digest section 3. Off-diagonal inertia terms are ignored, as in the thesis model.
-State nonlinear_derivative(const Vehicle& vehicle, const State& x, const Wrench& u) {
-  const double sphi = std::sin(x[PHI]), cphi = std::cos(x[PHI]);
-  const double stheta = std::sin(x[THETA]), ctheta = std::cos(x[THETA]);
-  const double spsi = std::sin(x[PSI]), cpsi = std::cos(x[PSI]);
+State nonlinear_derivative(const Vehicle& vehicle, const State& x, const EulerTrig& trig,
+                           const Wrench& u) {
+  const double sphi = trig.s[0], cphi = trig.c[0];
+  const double stheta = trig.s[1], ctheta = trig.c[1];
+  const double spsi = trig.s[2], cpsi = trig.c[2];
   const double thrust_per_mass_m_s2 = u.thrust_N / vehicle.mass_kg;
   const double Ixx = vehicle.inertia_kg_m2(0, 0);
   const double Iyy = vehicle.inertia_kg_m2(1, 1);
@@ -55,11 +93,26 @@ State rk4(const Derivative& f, const State& x, double dt_s) {
   return x + (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
+// The nonlinear stages share the trig of the step's start: each stage's angles are the start's
+// plus a small increment (see shifted()).
+State rk4_nonlinear(const Vehicle& vehicle, const State& x, const Wrench& u, double dt_s) {
+  const EulerTrig trig = euler_trig(x);
+  auto stage = [&](double h, const State& k) {
+    const Eigen::Vector3d d = h * k.segment<3>(PHI);
+    return nonlinear_derivative(vehicle, x + h * k, shifted(trig, d.data()), u);
+  };
+  const State k1 = nonlinear_derivative(vehicle, x, trig, u);
+  const State k2 = stage(0.5 * dt_s, k1);
+  const State k3 = stage(0.5 * dt_s, k2);
+  const State k4 = stage(dt_s, k3);
+  return x + (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
 }  // namespace
 
 State state_derivative(Model model, const Vehicle& vehicle, const State& x, const Wrench& u) {
   return model == Model::linear ? linear_derivative(vehicle, x, u)
-                                : nonlinear_derivative(vehicle, x, u);
+                                : nonlinear_derivative(vehicle, x, euler_trig(x), u);
 }
 
 // The model is dispatched once per step, not per stage, so each stage inlines its derivative.
@@ -67,7 +120,7 @@ State rk4_step(Model model, const Vehicle& vehicle, const State& x, const Wrench
   if (model == Model::linear) {
     return rk4([&](const State& s) { return linear_derivative(vehicle, s, u); }, x, dt_s);
   }
-  return rk4([&](const State& s) { return nonlinear_derivative(vehicle, s, u); }, x, dt_s);
+  return rk4_nonlinear(vehicle, x, u, dt_s);
 }
 
 }  // namespace gnc::sim

@@ -1,12 +1,14 @@
 // gnclab benchmark: prints the real-time factor of whole runs and the cost of a plugin call
 // through the C ABI against the same code called directly. Figures, not assertions.
-//   bench_gnclab [--repeat N]
+//   bench_gnclab [--repeat N] [--only TEXT]   (--only: the runs whose label contains TEXT,
+//                                              e.g. under perf record)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #define GNC_PLUGIN_STATIC
@@ -127,8 +129,12 @@ CallFigures time_controller_calls(const gnc::scenario::Scenario& sc) {
 
 int main(int argc, char** argv) {
   int repeat = 7;
-  for (int i = 1; i + 1 < argc; ++i)
-    if (std::string(argv[i]) == "--repeat") repeat = std::max(1, std::stoi(argv[i + 1]));
+  std::string only;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--repeat") repeat = std::max(1, std::stoi(argv[i + 1]));
+    else if (flag == "--only") only = argv[i + 1];
+  }
 
   gnc::plugins::Registry registry;
   registry.add_folder(GNCLAB_BUILTIN_PLUGIN_DIR);
@@ -142,14 +148,17 @@ int main(int argc, char** argv) {
       {"demo/hover_waypoints.toml", false, "hover-and-waypoints demo, 60 s, no log"},
       {"fidelity/stage4.toml", true, "noisy sensors, 3 estimators, estimate feedback, log on"},
       {"representative/sim3_full_lqr_waypoints.toml", true, "Sim 3: full LQR, noisy, 2 KFs, log on"},
+      {"representative/sim3_full_lqr_waypoints.toml", false, "Sim 3: full LQR, noisy, 2 KFs, no log"},
   };
   for (const auto& r : runs) {
+    if (std::string_view(r.label).find(only) == std::string_view::npos) continue;
     const gnc::scenario::Scenario sc = load(r.file, registry);
     const RunFigures f = time_run(sc, r.log, repeat);
-    if (r.log) demo_wall_s = f.wall_s, demo_ticks = f.ticks;
+    if (&r == &runs[0]) demo_wall_s = f.wall_s, demo_ticks = f.ticks;
     fmt::print("{:<52} {:>10.2f} {:>12.0f}\n", r.label, f.wall_s * 1e3, sc.simulation.duration_s / f.wall_s);
   }
 
+  if (!only.empty()) return 0;
   const gnc::scenario::Scenario demo = load("demo/hover_waypoints.toml", registry);
   const CallFigures calls = time_controller_calls(demo);
   // Every tick makes one call per plugin (guidance, navigation chain, controller).

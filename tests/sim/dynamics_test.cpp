@@ -234,3 +234,26 @@ TEST_CASE("sim/dynamics: RK4 error shrinks 16-fold when the step halves") {
   CHECK(error_coarse / error_mid == doctest::Approx(16).epsilon(2.0 / 16));
   CHECK(error_mid / error_fine == doctest::Approx(16).epsilon(2.0 / 16));
 }
+
+// rk4_step shifts the step's sin/cos through its stages instead of calling the library per stage;
+// the textbook RK4 over state_derivative must agree to rounding, at small and at large angle
+// increments (the latter take the library's sin/cos).
+TEST_CASE("sim/dynamics: the RK4 step equals textbook RK4 on the derivative to rounding") {
+  const Vehicle quad = thesis_quad();
+  const auto textbook = [&](const State& x, const Wrench& u, double h) {
+    const auto f = [&](const State& s) { return state_derivative(Model::nonlinear, quad, s, u); };
+    const State k1 = f(x), k2 = f(x + 0.5 * h * k1), k3 = f(x + 0.5 * h * k2), k4 = f(x + h * k3);
+    return State(x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4));
+  };
+  State x = State::Zero();
+  x.segment<3>(PHI) << 0.4, -0.7, 2.9;
+  x.segment<3>(VX) << 1.0, -0.5, 0.2;
+  const Wrench u = wrench(6.5, 2e-3, -1e-3, 5e-4);
+  for (double rate_rad_s : {0.5, 20.0, 300.0}) {  // increments 2.5e-4 .. 0.3 rad at h = 1 ms
+    CAPTURE(rate_rad_s);
+    x.segment<3>(P) << rate_rad_s, -0.6 * rate_rad_s, 0.8 * rate_rad_s;
+    const State fast = rk4_step(Model::nonlinear, quad, x, u, physics_dt_s);
+    const State plain = textbook(x, u, physics_dt_s);
+    CHECK((fast - plain).cwiseAbs().maxCoeff() <= 1e-14 * (1 + x.cwiseAbs().maxCoeff() + rate_rad_s));
+  }
+}
