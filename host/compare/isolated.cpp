@@ -11,6 +11,7 @@
 #include <poll.h>
 #include <stdexcept>
 #include <sys/resource.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
@@ -25,7 +26,8 @@ using Clock = std::chrono::steady_clock;
 struct Child {
   std::size_t index;
   pid_t pid;
-  int fd;  // read end of the result pipe; -1 once the child closed it
+  int fd;     // read end of the result pipe (non-blocking); -1 once the child closed it
+  int pidfd;  // readable once the child has exited; -1 on kernels without pidfds (< 5.3)
   Clock::time_point start;
   std::string output;
 };
@@ -79,15 +81,26 @@ Child start_child(std::size_t index, const std::function<std::string(std::size_t
     child_main(fds[1], index, task);
   }
   ::close(fds[1]);
-  return {index, pid, fds[0], Clock::now(), {}};
+  ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  // Polling the pidfd wakes the parent the moment the child is gone, so the next run starts at
+  // once instead of at the next poll timeout.
+  // (By number: glibc 2.36's <sys/pidfd.h> declares pidfd_open without C linkage for C++.)
+  return {index, pid, fds[0], int(::syscall(SYS_pidfd_open, pid, 0)), Clock::now(), {}};
 }
 
-void drain(Child& c) {
+// Reads what the pipe holds; closes it at end of file. With `until_empty`, also once nothing is
+// left (the child has exited: whatever still holds the pipe open is not the child).
+void drain(Child& c, bool until_empty = false) {
   char buffer[65536];
-  const ssize_t n = ::read(c.fd, buffer, sizeof buffer);
-  if (n > 0) {
-    c.output.append(buffer, std::size_t(n));
-  } else if (n == 0 || errno != EINTR) {
+  while (c.fd >= 0) {
+    const ssize_t n = ::read(c.fd, buffer, sizeof buffer);
+    if (n > 0) {
+      c.output.append(buffer, std::size_t(n));
+      if (!until_empty) return;
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno == EAGAIN && !until_empty) return;
     ::close(c.fd);
     c.fd = -1;
   }
@@ -102,6 +115,7 @@ ChildExit reap(Child& c, bool timed_out) {
   while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (c.fd >= 0) ::close(c.fd);
+  if (c.pidfd >= 0) ::close(c.pidfd);
   ChildExit e;
   e.wall_s = seconds(Clock::now() - c.start);
   e.output = std::move(c.output);
@@ -146,14 +160,17 @@ void run_isolated(std::size_t count, const std::function<std::string(std::size_t
     }
 
     fds.clear();
-    for (const Child& c : running)
+    for (const Child& c : running) {
       if (c.fd >= 0) fds.push_back({c.fd, POLLIN, 0});
+      if (c.pidfd >= 0) fds.push_back({c.pidfd, POLLIN, 0});
+    }
     const Clock::time_point now = Clock::now();
     auto wait = std::chrono::milliseconds(200);
     for (const Child& c : running)
       wait = std::min(wait, std::chrono::ceil<std::chrono::milliseconds>(c.start + timeout - now));
-    // A child that has closed its pipe but not yet exited is polled again in 1 ms.
-    const bool closing = std::any_of(running.begin(), running.end(), [](const Child& c) { return c.fd < 0; });
+    // Without a pidfd, a child that has closed its pipe but not yet exited is polled in 1 ms.
+    const bool closing = std::any_of(running.begin(), running.end(),
+                                     [](const Child& c) { return c.fd < 0 && c.pidfd < 0; });
     if (closing) wait = std::min(wait, std::chrono::milliseconds(1));
     ::poll(fds.data(), fds.size(), int(std::max<int64_t>(0, wait.count())));
 
@@ -163,7 +180,8 @@ void run_isolated(std::size_t count, const std::function<std::string(std::size_t
 
     for (std::size_t i = 0; i < running.size();) {
       Child& c = running[i];
-      const bool exited = c.fd < 0 && has_exited(c.pid);
+      const bool exited = (c.fd < 0 || c.pidfd >= 0) && has_exited(c.pid);
+      if (exited) drain(c, true);
       const bool timed_out = !exited && Clock::now() - c.start >= timeout;
       if (!exited && !timed_out) {
         ++i;
