@@ -9,6 +9,7 @@
 
 #include "common/error.hpp"
 #include "run/simulation.hpp"
+#include "sim/rotation.hpp"
 
 namespace fs = std::filesystem;
 using gnc::run::RunStatus;
@@ -468,4 +469,40 @@ TEST_CASE("Sim 3: full LQR reaches every waypoint in order with no shutdown and 
   CHECK(std::sqrt(dx * dx + dy * dy + dz * dz) < 0.1);
   CHECK(r.metrics.shutdown_s == -1.0);
   CHECK(r.metrics.time_saturated_s < 0.5);
+}
+
+TEST_CASE("full LQR flies the Sim 3 waypoints at any heading: 90, 180 and -115 deg of yaw") {
+  // K is designed at psi = 0; the controller turns the horizontal errors into the heading frame.
+  for (const std::string yaw_rad : {"1.5707963", "3.14", "-2.0"}) {
+    CAPTURE(yaw_rad);
+    const fs::path file = write_scenario("lqr_full_yawed", fmt::format(R"(
+[vehicle]
+preset = "thesis-quad"
+[simulation]
+duration_s = 45.0
+dynamics = "nonlinear"
+ground = true
+[actuators]
+saturation = true
+motor_time_constant_s = 0.02
+[flight_computer]
+calibration_s = 0.0
+[guidance]
+plugin = "gnclab.waypoint"
+waypoints_m = [[0.0, 0.0, -1.0], [1.0, 0.0, -1.0], [1.0, 1.0, -1.0], [0.0, 0.0, -1.0]]
+radius_m = 0.1
+dwell_s = 2.0
+yaw_rad = {}
+[controller]
+plugin = "gnclab.lqr_full"
+)", yaw_rad));
+    MemoryLog log;
+    const gnc::run::RunResult r = fly(file, &log);
+    REQUIRE(r.status == RunStatus::completed);
+    CHECK(log.last("guidance.waypoint_index") == 3.0);
+    const double dx = log.last("x_m"), dy = log.last("y_m"), dz = log.last("z_m") + 1.0;
+    CHECK(std::sqrt(dx * dx + dy * dy + dz * dz) < 0.1);
+    CHECK(std::abs(gnc::sim::wrap_angle(log.last("psi_rad") - std::stod(yaw_rad))) < 0.01);
+    CHECK(r.metrics.max_tilt_deg < 15.0);
+  }
 }

@@ -46,13 +46,20 @@ gnc_state scattered(float scale) {
   return s;
 }
 
-// K (reference - state) in double, the model's state order; the yaw error is small here.
+// K (reference - state) in double, the model's state order; the yaw error is small here. The
+// full model's horizontal errors are taken in the heading frame (rotated by -psi).
 Eigen::Vector4d expected_feedback(const Eigen::MatrixXd& K, Model model, gnc_state state,
                                   gnc_state reference) {
   const auto fields = gnc::lqr::state_fields(model);
   Eigen::VectorXd error(fields.size());
   for (size_t k = 0; k < fields.size(); ++k)
     error(Eigen::Index(k)) = double(field(reference, fields[k])) - double(field(state, fields[k]));
+  if (model == Model::full) {
+    const double psi = state.euler_rad[2];
+    const Eigen::Matrix2d R_HI{{std::cos(psi), std::sin(psi)}, {-std::sin(psi), std::cos(psi)}};
+    error.segment<2>(GNC_STATE_X) = R_HI * error.segment<2>(GNC_STATE_X).eval();
+    error.segment<2>(GNC_STATE_VX) = R_HI * error.segment<2>(GNC_STATE_VX).eval();
+  }
   return K * error;
 }
 

@@ -1,9 +1,12 @@
 // The body of the LQR controller plugins: K designed once at init on the host in double
 // (lib/lqr), flown in float as full-state feedback about hover:
-//   u = [m g, 0, 0, 0] + K (reference - state), the error in the model's state order.
+//   u = [m g, 0, 0, 0] + K (reference - state), the error in the model's state order,
+// the full model's horizontal position and velocity errors turned into the heading frame.
 #pragma once
 
+#include <cmath>
 #include <span>
+#include <utility>
 
 #include "gnclab/plugin.hpp"
 #include "lib/angle.hpp"
@@ -38,6 +41,19 @@ class LqrController {
       // The short way round: 179 deg to -179 deg is -2 deg, not 358 deg.
       if (fields[k] == GNC_STATE_PSI) error[k] = lib::wrap_pi(error[k]);
     }
+    if constexpr (model == lqr::Model::full) {
+      // K is designed at psi = 0, where the heading axes are the inertial x and y. At any other
+      // yaw the horizontal errors are rotated into the heading frame, Rz(psi)^T e, so that pitch
+      // still answers an error ahead and roll one to the right (unrotated, at 90 deg of yaw
+      // the loop would push sideways and spiral away).
+      const float c = std::cos(state.euler_rad[2]), s = std::sin(state.euler_rad[2]);
+      for (const auto& [ix, iy] : {std::pair{index(GNC_STATE_X), index(GNC_STATE_Y)},
+                                   std::pair{index(GNC_STATE_VX), index(GNC_STATE_VY)}}) {
+        const float ex = error[ix], ey = error[iy];
+        error[ix] = c * ex + s * ey;
+        error[iy] = -s * ex + c * ey;
+      }
+    }
     float u[lqr::input_count] = {};
     for (int input = 0; input < lqr::input_count; ++input)
       for (unsigned k = 0; k < states; ++k) u[input] += gain_[input][k] * error[k];
@@ -53,6 +69,13 @@ class LqrController {
  private:
   static constexpr std::span<const int> fields = lqr::state_fields(model);
   static constexpr unsigned states = unsigned(fields.size());
+
+  // Where a GNC_STATE_* field sits in the model's state order.
+  static constexpr unsigned index(int state_field) {
+    unsigned k = 0;
+    while (fields[k] != state_field) ++k;
+    return k;
+  }
 
   // The GNC_STATE_* index order, without indexing past the end of a member array.
   static float field(const gnc_state& s, int index) {
