@@ -2,11 +2,16 @@
 #include <fmt/format.h>
 #include <fmt/std.h>
 #include <complex>
+#include <algorithm>
+#include <charconv>
 #include <fstream>
+#include <optional>
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "common/json.hpp"
+#include "compare/monte_carlo.hpp"
+#include "compare/plan.hpp"
 #include "run/flight_computer.hpp"
 #include "run/simulation.hpp"
 #include "lib/lqr/parameters.hpp"
@@ -17,12 +22,17 @@ namespace gnc::cli {
 
 namespace fs = std::filesystem;
 
-const char* const run_help = R"(usage: gnclab run SCENARIO [-o DIR]
+const char* const run_help = R"(usage: gnclab run SCENARIO [-o DIR] [--variant NAME] [--seed N]
 
-Flies SCENARIO and prints its metrics. Writes into DIR (default: out/<scenario name>):
+Flies SCENARIO and prints its metrics. Writes into DIR (default: out/<scenario name>, and
+out/<scenario name>/<variant>/seed_<n> for a variant):
   log.csv        one row per flight-computer tick: time, truth, estimate, reference, command,
                  motor thrusts, sensor readings, plugin debug signals
   metrics.json   the metrics, the run's status and why it ended early (if it did)
+  --seed N       fly seed N instead of simulation.seed (or the first [monte_carlo] seed)
+  --variant NAME fly one [[variant]] of a compare scenario; with --seed, the very run `gnclab
+                 compare` flies for that variant and seed, its dispersion draw included (the
+                 logs are identical). Without --variant, a scenario with variants is refused.
 Exit code 0 when the flight ran to the end, 3 when it ended early (crash, plugin failure,
 NaN), 1 for bad input.
 )";
@@ -30,7 +40,8 @@ NaN), 1 for bad input.
 const char* const check_help = R"(usage: gnclab check SCENARIO [--design]
 
 Loads and validates SCENARIO and the plugins it selects (their parameters included, and
-their init run) without flying it. Prints a one-line summary; exit code 0 when valid, 1 with the first error otherwise.
+their init run) without flying it; every [[variant]] of a compare scenario too. Prints a
+one-line summary per variant; exit code 0 when valid, 1 with the first error otherwise.
   --design   also print the design of the scenario's LQR controllers (gnclab.lqr_inner,
              gnclab.lqr_full): the gain K, computed from its Q and R exactly as the plugin does
              at init, and the closed-loop eigenvalues of the hover model
@@ -54,14 +65,28 @@ namespace {
 struct RunArgs {
   fs::path scenario;
   fs::path output;
+  std::optional<std::string> variant;
+  std::optional<uint64_t> seed;
 };
 
-RunArgs parse_run_args(const Args& args, bool allow_output) {
+RunArgs parse_run_args(const Args& args, bool allow_run_options) {
   RunArgs r;
   for (std::size_t i = 0; i < args.size(); ++i) {
-    if (allow_output && (args[i] == "-o" || args[i] == "--output")) {
-      if (i + 1 >= args.size()) throw UsageError{fmt::format("{} needs a folder", args[i])};
+    const bool has_value = i + 1 < args.size();
+    if (allow_run_options && (args[i] == "-o" || args[i] == "--output")) {
+      if (!has_value) throw UsageError{fmt::format("{} needs a folder", args[i])};
       r.output = args[++i];
+    } else if (allow_run_options && args[i] == "--variant") {
+      if (!has_value) throw UsageError{"--variant needs a variant name"};
+      r.variant = args[++i];
+    } else if (allow_run_options && args[i] == "--seed") {
+      const std::string& text = has_value ? args[i + 1] : std::string();
+      uint64_t seed = 0;
+      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
+      if (!has_value || error != std::errc() || end != text.data() + text.size())
+        throw UsageError{fmt::format("--seed needs a whole number >= 0, got '{}'", text)};
+      r.seed = seed;
+      ++i;
     } else if (args[i].starts_with("-")) {
       throw UsageError{fmt::format("unknown option '{}'", args[i])};
     } else if (r.scenario.empty()) {
@@ -110,13 +135,48 @@ static void print_warnings(const scenario::Scenario& sc) {
   for (const std::string& w : sc.warnings) fmt::print(stderr, "gnclab: warning: {}: {}\n", sc.file.string(), w);
 }
 
+// The scenario one run flies: the file's only scenario, or one of its [[variant]]s, for a seed
+// with that seed's dispersion draw, exactly as compare builds it.
+struct OneRun {
+  scenario::Scenario scenario;
+  std::string variant_folder;  // empty for a file without [[variant]] tables
+};
+
+OneRun select_run(const RunArgs& a, plugins::Registry& registry) {
+  std::optional<std::vector<uint64_t>> seeds;
+  if (a.seed) seeds = std::vector<uint64_t>{*a.seed};
+  const compare::Plan plan = compare::load_plan({a.scenario}, seeds, registry);
+  const bool has_variants = plan.variants.front().from_variant_table;
+  std::string names;
+  for (const compare::Variant& v : plan.variants) names += fmt::format("{}'{}'", names.empty() ? "" : ", ", v.name);
+  const compare::Variant* chosen = &plan.variants.front();
+  if (a.variant) {
+    const auto found = std::find_if(plan.variants.begin(), plan.variants.end(),
+                                    [&](const compare::Variant& v) { return v.name == *a.variant; });
+    if (!has_variants || found == plan.variants.end())
+      throw Error(fmt::format("{}: no variant '{}'{}", a.scenario.string(), *a.variant,
+                              has_variants ? fmt::format("; its variants: {}", names)
+                                           : "; it has no [[variant]] tables"));
+    chosen = &*found;
+  } else if (has_variants) {
+    throw Error(fmt::format("{} has variants ({}): fly one with --variant NAME, or all with "
+                            "gnclab compare",
+                            a.scenario.string(), names));
+  }
+  const uint64_t seed = plan.monte_carlo.seeds.front();
+  return {compare::for_seed(chosen->scenario, plan.monte_carlo.dispersion, seed),
+          has_variants ? fs::path(chosen->folder) / fmt::format("seed_{}", seed) : fs::path()};
+}
+
 int run_command(const Args& args) {
   const RunArgs a = parse_run_args(args, true);
   plugins::Registry registry = default_registry();
-  const scenario::Scenario sc = scenario::load_scenario(a.scenario, registry);
+  const OneRun one = select_run(a, registry);
+  const scenario::Scenario& sc = one.scenario;
   print_warnings(sc);
 
-  const fs::path out_dir = a.output.empty() ? fs::path("out") / a.scenario.stem() : a.output;
+  const fs::path out_dir = !a.output.empty() ? a.output
+                                             : fs::path("out") / a.scenario.stem() / one.variant_folder;
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec || !fs::is_directory(out_dir))
@@ -129,8 +189,9 @@ int run_command(const Args& args) {
   for (const std::string& w : result.plugin_warnings) fmt::print(stderr, "gnclab: warning: {}\n", w);
   write_metrics_json(out_dir / "metrics.json", sc, result);
 
-  fmt::print("{}: {} after {:.3f} s ({} flight ticks)\n", sc.name, run::status_name(result.status),
-             result.end_time_s, result.ticks);
+  fmt::print("{}{}: {} after {:.3f} s ({} flight ticks)\n", sc.name,
+             a.seed || !one.variant_folder.empty() ? fmt::format(" (seed {})", sc.simulation.seed) : "",
+             run::status_name(result.status), result.end_time_s, result.ticks);
   print_metrics(result);
   fmt::print("wrote {}\n", out_dir.string());
   if (result.status != run::RunStatus::completed) {
@@ -180,24 +241,39 @@ int check_command(const Args& args) {
   for (const std::string& a : args) (a == "--design" ? design = true : (rest.push_back(a), false));
   const RunArgs a = parse_run_args(rest, false);
   plugins::Registry registry = default_registry();
-  const scenario::Scenario sc = scenario::load_scenario(a.scenario, registry);
-  print_warnings(sc);
-  // Initialising the plugins is part of checking: an init failure (an LQR design that does not
-  // exist, a bad schedule row) is the scenario's error too.
-  const std::unique_ptr<run::FlightComputer> computer = run::make_host_flight_computer(sc);
-  for (const std::string& w : computer->warnings()) fmt::print(stderr, "gnclab: warning: {}\n", w);
-  std::string chain;
-  for (const scenario::PluginChoice& n : sc.navigation)
-    chain += fmt::format("{}{}", chain.empty() ? "" : " -> ", n.plugin->descriptor->id);
-  fmt::print("{}: valid: {} s, {} dynamics, guidance {}, navigation [{}], controller {}\n",
-             a.scenario.string(), sc.simulation.duration_s,
-             sc.simulation.dynamics == sim::Model::linear ? "linear" : "nonlinear",
-             sc.guidance.plugin->descriptor->id, chain, sc.controller.plugin->descriptor->id);
-  if (design) {
-    const gnc_vehicle vehicle = sim::to_abi(sc.vehicle, sc.flight.rate_hz);
-    print_lqr_design(sc.controller, vehicle);
-    if (sc.recovery_controller) print_lqr_design(*sc.recovery_controller, vehicle);
+  const compare::Plan plan = compare::load_plan({a.scenario}, std::nullopt, registry);
+  for (const compare::Variant& variant : plan.variants) {
+    const scenario::Scenario& sc = variant.scenario;
+    const std::string what = variant.from_variant_table
+                                 ? fmt::format("{} variant '{}'", a.scenario.string(), variant.name)
+                                 : a.scenario.string();
+    print_warnings(sc);
+    // Initialising the plugins is part of checking: an init failure (an LQR design that does
+    // not exist, a bad schedule row) is the scenario's error too.
+    std::unique_ptr<run::FlightComputer> computer;
+    try {
+      computer = run::make_host_flight_computer(sc);
+    } catch (const Error& e) {
+      if (!variant.from_variant_table) throw;
+      throw Error(fmt::format("variant '{}': {}", variant.name, e.what()));
+    }
+    for (const std::string& w : computer->warnings()) fmt::print(stderr, "gnclab: warning: {}\n", w);
+    std::string chain;
+    for (const scenario::PluginChoice& n : sc.navigation)
+      chain += fmt::format("{}{}", chain.empty() ? "" : " -> ", n.plugin->descriptor->id);
+    fmt::print("{}: valid: {} s, {} dynamics, guidance {}, navigation [{}], controller {}\n", what,
+               sc.simulation.duration_s,
+               sc.simulation.dynamics == sim::Model::linear ? "linear" : "nonlinear",
+               sc.guidance.plugin->descriptor->id, chain, sc.controller.plugin->descriptor->id);
+    if (design) {
+      const gnc_vehicle vehicle = sim::to_abi(sc.vehicle, sc.flight.rate_hz);
+      print_lqr_design(sc.controller, vehicle);
+      if (sc.recovery_controller) print_lqr_design(*sc.recovery_controller, vehicle);
+    }
   }
+  if (plan.monte_carlo.seeds.size() > 1 || plan.monte_carlo.dispersion.any())
+    fmt::print("{}: Monte Carlo over {} seeds{}\n", a.scenario.string(), plan.monte_carlo.seeds.size(),
+               plan.monte_carlo.dispersion.any() ? " with dispersions" : "");
   return exit_codes::ok;
 }
 

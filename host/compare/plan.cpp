@@ -102,7 +102,7 @@ void add_variants(const ScenarioFile& file, plugins::Registry& registry, std::ve
     overrides.erase("name");
     try {
       merge_overrides(table, std::move(overrides), file.path.string());
-      out.push_back({name, folder_name(name), validate(std::move(table), file, registry)});
+      out.push_back({name, folder_name(name), validate(std::move(table), file, registry), true});
     } catch (const Error& e) {
       throw Error(fmt::format("variant '{}': {}", name, e.what()));
     }

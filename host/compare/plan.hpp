@@ -17,6 +17,7 @@ struct Variant {
   std::string name;
   std::string folder;            // `name` with anything but [A-Za-z0-9._-] as '_'
   scenario::Scenario scenario;   // before the per-seed draw and seed (monte_carlo.hpp)
+  bool from_variant_table = false;  // a [[variant]] of its file, not a whole file
 };
 
 struct Plan {

@@ -128,6 +128,32 @@ def isolates_segfault_hang_and_nan():
         fail(f"stdout does not list the failed runs:\n{r.stdout}")
 
 
+def run_flies_one_compare_run_alone():
+    """gnclab run --variant --seed reproduces compare's run of that variant and seed byte for byte."""
+    compare(f"{SCENARIOS}/identical.toml", "-o", f"{OUT}/compare")
+    r = subprocess.run([GNCLAB, "run", f"{SCENARIOS}/identical.toml", "--variant", "b", "--seed", "2",
+                        "-o", f"{OUT}/alone"], capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"gnclab run --variant b --seed 2: exit {r.returncode}\n{r.stdout}\n{r.stderr}")
+    with open(f"{OUT}/compare/b/seed_2/log.csv", "rb") as a, open(f"{OUT}/alone/log.csv", "rb") as b:
+        if a.read() != b.read():
+            fail("the log of gnclab run --variant b --seed 2 differs from compare's b/seed_2/log.csv")
+    # The dispersion is drawn: another seed flies another vehicle.
+    other = subprocess.run([GNCLAB, "run", f"{SCENARIOS}/identical.toml", "--variant", "b", "--seed", "3",
+                            "-o", f"{OUT}/other"], capture_output=True, text=True)
+    with open(f"{OUT}/other/log.csv", "rb") as a, open(f"{OUT}/alone/log.csv", "rb") as b:
+        if other.returncode != 0 or a.read() == b.read():
+            fail("seed 3 did not fly, or flew exactly as seed 2")
+    # Without --variant, a scenario with variants is refused, naming them.
+    r = subprocess.run([GNCLAB, "run", f"{SCENARIOS}/identical.toml"], capture_output=True, text=True)
+    if r.returncode != 1 or "'a', 'b'" not in r.stderr or "--variant" not in r.stderr:
+        fail(f"gnclab run on a scenario with variants: exit {r.returncode}\n{r.stderr}")
+    # gnclab check validates every variant.
+    r = subprocess.run([GNCLAB, "check", f"{SCENARIOS}/identical.toml"], capture_output=True, text=True)
+    if r.returncode != 0 or "variant 'a': valid" not in r.stdout or "variant 'b': valid" not in r.stdout:
+        fail(f"gnclab check on a scenario with variants: exit {r.returncode}\n{r.stdout}\n{r.stderr}")
+
+
 def shipped_scenarios_run():
     files = sorted(glob.glob("scenarios/compare/*.toml"))
     if not files:
