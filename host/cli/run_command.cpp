@@ -266,7 +266,7 @@ int check_command(const Args& args) {
                sc.simulation.dynamics == sim::Model::linear ? "linear" : "nonlinear",
                sc.guidance.plugin->descriptor->id, chain, sc.controller.plugin->descriptor->id);
     if (design) {
-      const gnc_vehicle vehicle = sim::to_abi(sc.vehicle, sc.flight.rate_hz);
+      const gnc_vehicle vehicle = sim::to_abi(sc.known_vehicle(), sc.flight.rate_hz);
       print_lqr_design(sc.controller, vehicle);
       if (sc.recovery_controller) print_lqr_design(*sc.recovery_controller, vehicle);
     }

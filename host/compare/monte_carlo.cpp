@@ -70,6 +70,7 @@ scenario::Scenario for_seed(const scenario::Scenario& base, const Dispersion& di
   sc.simulation.seed = seed;
   if (!dispersion.any()) return sc;
   const Draw d = draw(dispersion, seed);
+  if (!sc.nominal_vehicle) sc.nominal_vehicle = base.vehicle;  // what the flight computer knows
   sc.vehicle.mass_kg *= d.mass_factor;
   const Eigen::Vector3d s(std::sqrt(d.inertia_factor[0]), std::sqrt(d.inertia_factor[1]),
                           std::sqrt(d.inertia_factor[2]));

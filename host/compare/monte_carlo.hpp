@@ -59,7 +59,8 @@ Draw draw(const Dispersion& dispersion, uint64_t seed);
 std::vector<std::pair<std::string, double>> draw_values(const Dispersion& dispersion,
                                                         const Draw& draw);
 
-// The scenario one run flies: `base` with the seed's draw applied and simulation.seed = seed.
+// The scenario one run flies: `base` with the seed's draw applied to the plant (`vehicle`;
+// `nominal_vehicle` keeps the undrawn one for the flight computer) and simulation.seed = seed.
 // Inertia is scaled as S I S with S = diag(sqrt(factor)), which scales the diagonal by the
 // factors and keeps a full inertia matrix symmetric positive definite.
 scenario::Scenario for_seed(const scenario::Scenario& base, const Dispersion& dispersion,

@@ -138,7 +138,7 @@ GeneratedImage generate_image(const scenario::Scenario& sc) {
     selected.push_back({&*sc.recovery_controller, "recovery_controller", nullptr});
   for (Selected& s : selected) s.plugin = &static_build(*s.choice);
 
-  const gnc_vehicle vehicle = sim::to_abi(sc.vehicle, sc.flight.rate_hz);
+  const gnc_vehicle vehicle = sim::to_abi(sc.known_vehicle(), sc.flight.rate_hz);
   GeneratedImage image;
   std::string declarations, data, table;
   std::set<std::string> declared;

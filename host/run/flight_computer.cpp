@@ -27,7 +27,7 @@ namespace {
 class HostFlightComputer final : public FlightComputer {
  public:
   explicit HostFlightComputer(const scenario::Scenario& sc)
-      : vehicle_(sim::to_abi(sc.vehicle, sc.flight.rate_hz)) {
+      : vehicle_(sim::to_abi(sc.known_vehicle(), sc.flight.rate_hz)) {
     add(sc.guidance);
     for (const scenario::PluginChoice& n : sc.navigation) add(n);
     add(sc.controller);

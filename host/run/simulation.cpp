@@ -77,7 +77,8 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log) {
 }
 
 RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& computer) {
-  const sim::Vehicle& vehicle = sc.vehicle;
+  const sim::Vehicle& vehicle = sc.vehicle;  // the plant; the flight computer knows sc.known_vehicle()
+  const bool plant_differs = sc.nominal_vehicle.has_value();
   const SignalTable& signals = computer.signals();
 
   const std::vector<Column> columns = log_columns(signals);
@@ -156,6 +157,9 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
         break;
       }
       for (int i = 0; i < 4; ++i) motor_command_N[i] = out.motor_thrust_N[i];
+      // The flight core clipped at the motors' nominal strength; a dispersed motor delivers its own.
+      if (plant_differs && sc.actuators.saturation)
+        for (int i = 0; i < 4; ++i) motor_command_N[i] = std::min(motor_command_N[i], vehicle.max_thrust_N[i]);
       motors.advance(motor_command_N, 0.0);  // without lag the motors follow at once
       airspeed_m_s = (v_I - sc.environment.wind.steady_I_m_s).norm();
       if (out.mode != flight::Mode::calibrating)

@@ -121,6 +121,12 @@ struct Scenario {
   std::vector<sim::Fault> faults;                   // [[fault]] entries
   Output output;
   std::vector<std::string> warnings;  // not errors, but worth telling (printed by the CLI)
+
+  // `vehicle` is the airframe the simulator flies. The flight computer and its plugins are
+  // told the nominal one: the same, except in a Monte Carlo run with dispersions, where the
+  // plant is perturbed and the controller still knows only the nominal values.
+  std::optional<sim::Vehicle> nominal_vehicle;
+  const sim::Vehicle& known_vehicle() const { return nominal_vehicle ? *nominal_vehicle : vehicle; }
 };
 
 // Parses and validates `file`. Plugin folders the scenario names are added to `registry`

@@ -69,6 +69,11 @@ TEST_CASE("compare applies a seed's draw and the seed to the scenario") {
           doctest::Approx(base.vehicle.max_thrust_N[i] * expected.motor_strength_factor[i]));
   CHECK(sc.initial_state[gnc::sim::X] == expected.initial_offset_m[0]);
   CHECK(for_seed(base, Dispersion{}, 5).vehicle.mass_kg == base.vehicle.mass_kg);
+  // The flight computer keeps the nominal vehicle; only the plant is drawn.
+  REQUIRE(sc.nominal_vehicle.has_value());
+  CHECK(sc.known_vehicle().mass_kg == base.vehicle.mass_kg);
+  CHECK(sc.known_vehicle().max_thrust_N == base.vehicle.max_thrust_N);
+  CHECK_FALSE(for_seed(base, Dispersion{}, 5).nominal_vehicle.has_value());
 }
 
 namespace {

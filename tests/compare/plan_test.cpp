@@ -1,10 +1,12 @@
 // Loading a compare: variants from [[variant]] tables and from files, shared Monte Carlo.
 #include <doctest/doctest.h>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "common/error.hpp"
 #include "compare/plan.hpp"
+#include "run/simulation.hpp"
 
 namespace fs = std::filesystem;
 using namespace gnc::compare;
@@ -117,4 +119,78 @@ TEST_CASE("compare refuses scenario files whose Monte Carlo settings differ") {
   const fs::path b = write("mc_b.toml", std::string(base) + "[monte_carlo]\nseeds = 3\n[[variant]]\nname = 'b'\n");
   CHECK_THROWS_WITH_AS(load({a, b}), doctest::Contains("different [monte_carlo] settings"), gnc::Error);
   CHECK(load({a, b}, std::vector<uint64_t>{1}).variants.size() == 2);  // the same seeds given
+}
+
+namespace {
+// Chosen columns of every tick.
+struct ColumnLog final : gnc::run::LogSink {
+  explicit ColumnLog(std::vector<std::string> wanted) : names(std::move(wanted)) {}
+  std::vector<std::string> names;
+  std::vector<std::size_t> index;
+  std::vector<std::vector<double>> values;  // [name][tick]
+  void begin(const std::vector<gnc::run::Column>& columns) override {
+    for (const std::string& name : names) {
+      std::size_t i = 0;
+      while (columns[i].name != name) ++i;
+      index.push_back(i);
+    }
+    values.resize(names.size());
+  }
+  void row(const double* row) override {
+    for (std::size_t k = 0; k < index.size(); ++k) values[k].push_back(row[index[k]]);
+  }
+  void end() override {}
+};
+}  // namespace
+
+TEST_CASE("compare: a dispersed plant flies under a flight computer that knows the nominal vehicle") {
+  // Hovering exactly at the set point: the full LQR commands its hover trim m g, from the mass
+  // it was told; the heavier plant then sinks.
+  const Plan plan = load({write("nominal.toml", R"(name = "nominal"
+[vehicle]
+preset = "thesis-quad"
+[simulation]
+duration_s = 0.5
+ground = false
+[initial]
+position_m = [0.0, 0.0, -1.0]
+[flight_computer]
+calibration_s = 0.0
+[guidance]
+plugin = "gnclab.go_to_point"
+position_m = [0.0, 0.0, -1.0]
+[controller]
+plugin = "gnclab.lqr_full"
+)")});
+  const gnc::scenario::Scenario& nominal = plan.variants.front().scenario;
+  Dispersion heavier{};
+  heavier.mass_rel = 0.10;
+  uint64_t seed = 1;
+  while (draw(heavier, seed).mass_factor < 1.05) ++seed;  // a seed that draws >= +5 % mass
+  const gnc::scenario::Scenario sc = for_seed(nominal, heavier, seed);
+  ColumnLog log({"cmd_thrust_N", "z_m"});
+  const gnc::run::RunResult r = gnc::run::simulate(sc, &log);
+  REQUIRE(r.status == gnc::run::RunStatus::completed);
+  const std::vector<double>&thrust_N = log.values[0], &z_m = log.values[1];
+  const double nominal_trim_N = nominal.vehicle.mass_kg * nominal.vehicle.gravity_m_s2;
+  CHECK(thrust_N.front() == doctest::Approx(nominal_trim_N).epsilon(1e-6));
+  CHECK(sc.vehicle.mass_kg > 1.05 * nominal.vehicle.mass_kg);
+  CHECK(z_m.back() > -1.0 + 1e-3);                  // sank (z is down) ...
+  CHECK(thrust_N.back() > nominal_trim_N + 1e-3);  // ... and the controller pushes back
+
+  // A weakened motor delivers at most its own strength, above which the flight computer, with
+  // the nominal limit, still commands it on a hard climb.
+  Dispersion weaker{};
+  weaker.motor_strength_rel = 0.2;
+  seed = 1;
+  while (draw(weaker, seed).motor_strength_factor[0] > 0.9) ++seed;
+  gnc::scenario::Scenario climb = for_seed(nominal, weaker, seed);
+  climb.actuators.saturation = true;
+  climb.simulation.duration_s = 2.0;
+  climb.guidance.params.front().array = {0.0, 0.0, -30.0};  // position_m: 29 m up
+  ColumnLog motors({"motor1_cmd_N", "motor1_N"});
+  REQUIRE(gnc::run::simulate(climb, &motors).status == gnc::run::RunStatus::completed);
+  const double weak_N = climb.vehicle.max_thrust_N[0];
+  CHECK(*std::max_element(motors.values[0].begin(), motors.values[0].end()) > weak_N + 0.05);
+  CHECK(*std::max_element(motors.values[1].begin(), motors.values[1].end()) <= weak_N);
 }
