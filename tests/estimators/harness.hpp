@@ -1,19 +1,14 @@
-// Test-side host for the estimators: drives a plugin through its C descriptor as the gnclab
-// host does (adapted from tests/plugins/harness.hpp), plus synthetic sensor readings built from
-// a known attitude with the test's own rotation.
+// The estimators' test harness: the plugin host of tests/plugins/harness.hpp, plus synthetic
+// sensor readings built from a known attitude with the test's own rotation, and an
+// independent Kalman filter reference.
 #pragma once
 
 #include <doctest/doctest.h>
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <cstring>
-#include <deque>
-#include <new>
-#include <string>
-#include <vector>
 
-#include "gnclab/plugin_api.h"
+#include "../plugins/harness.hpp"
 
 extern "C" {
 extern const gnc_plugin_descriptor gnc_plugin_descriptor_Verbatim;
@@ -30,19 +25,8 @@ extern const gnc_plugin_descriptor gnc_plugin_descriptor_LateralKf;
 
 namespace gnc::test {
 
-inline constexpr double pi = 3.14159265358979323846;
-inline constexpr double deg = pi / 180.0;
-inline constexpr double g = 9.81;           // the test vehicle's gravity
-inline constexpr float dt = 1.0f / 119.0f;  // thesis flight-controller rate
-
-inline gnc_vehicle thesis_quad() {
-  gnc_vehicle v{};
-  v.struct_size = sizeof v;
-  v.mass_kg = 0.588f;
-  v.gravity_m_s2 = float(g);
-  v.flight_rate_hz = 119.0f;
-  return v;
-}
+inline constexpr double g = 9.81;                  // the test vehicle's gravity
+inline constexpr float dt = Instance::nominal_dt_s;  // thesis flight-controller rate
 
 // R_BI = Rx(phi) Ry(theta) Rz(psi) from elementary frame rotations (digest section 2),
 // written here independently of the estimators' own rotation.
@@ -131,118 +115,6 @@ struct RiccatiReference {
     P = (Eigen::MatrixXd::Identity(P.rows(), P.cols()) - K * H) * P;
     return innovation;
   }
-};
-
-// Host callbacks that record the plugin's debug signals.
-struct RecordingHost {
-  std::vector<std::string> signal_names;  // index = handle
-  std::vector<float> signal_values;       // last value set, per handle
-  gnc_host abi{sizeof(gnc_host), this, &log, &declare_signal, &set_signal};
-
-  RecordingHost() = default;
-  RecordingHost(const RecordingHost&) = delete;
-  RecordingHost& operator=(const RecordingHost&) = delete;
-
-  float signal(const std::string& name) const {
-    for (size_t i = 0; i < signal_names.size(); ++i)
-      if (signal_names[i] == name) return signal_values[i];
-    FAIL("no signal named " << name);
-    return 0.0f;
-  }
-
- private:
-  static RecordingHost& self(void* context) { return *static_cast<RecordingHost*>(context); }
-  static void log(void*, gnc_log_level, const char*) {}
-  static int32_t declare_signal(void* context, const char* name, const char*) {
-    self(context).signal_names.emplace_back(name);
-    self(context).signal_values.push_back(0.0f);
-    return int32_t(self(context).signal_names.size() - 1);
-  }
-  static void set_signal(void* context, int32_t handle, float value) {
-    REQUIRE(handle >= 0);
-    REQUIRE(size_t(handle) < self(context).signal_values.size());
-    self(context).signal_values[size_t(handle)] = value;
-  }
-};
-
-// One value per spec of a descriptor, in spec order: the spec defaults unless overridden.
-class ParamValues {
- public:
-  explicit ParamValues(const gnc_plugin_descriptor& descriptor) : descriptor_(descriptor) {
-    for (uint32_t i = 0; i < descriptor.param_count; ++i) {
-      const gnc_param_spec& s = descriptor.params[i];
-      values_.push_back({s.default_number, s.default_string, s.default_array, s.default_rows,
-                         s.default_cols});
-    }
-  }
-  ParamValues& set(const char* name, double number) {
-    at(name).number = number;
-    return *this;
-  }
-  ParamValues& set(const char* name, const char* text) {
-    at(name).string = strings_.emplace_back(text).c_str();
-    return *this;
-  }
-  ParamValues& set(const char* name, std::vector<double> array) {
-    gnc_param_value& v = at(name);
-    v.rows = 1;
-    v.cols = uint32_t(array.size());
-    v.array = arrays_.emplace_back(std::move(array)).data();
-    return *this;
-  }
-  const gnc_param_value* data() const { return values_.data(); }
-
- private:
-  gnc_param_value& at(const char* name) {
-    for (uint32_t i = 0; i < descriptor_.param_count; ++i)
-      if (std::strcmp(descriptor_.params[i].name, name) == 0) return values_[i];
-    FAIL("no parameter named " << name << " in " << descriptor_.id);
-    return values_[0];
-  }
-  const gnc_plugin_descriptor& descriptor_;
-  std::vector<gnc_param_value> values_;
-  std::deque<std::vector<double>> arrays_;  // deques: pointers into them stay valid
-  std::deque<std::string> strings_;
-};
-
-// An estimator instance in host-provided memory, filling memory with a pattern first so no
-// test relies on zeroed memory. step() CHECKs that the plugin returns GNC_OK.
-class Instance {
- public:
-  Instance(const gnc_plugin_descriptor& descriptor, const ParamValues& params)
-      : d_(descriptor),
-        memory_(::operator new(descriptor.instance_size,
-                               std::align_val_t{descriptor.instance_align})) {
-    std::memset(memory_, 0xA5, descriptor.instance_size);
-    const gnc_vehicle vehicle = thesis_quad();
-    char error[256];
-    init_status = d_.init(memory_, params.data(), &vehicle, &host.abi, error, sizeof error);
-    REQUIRE_MESSAGE(init_status == GNC_OK, error);
-  }
-  explicit Instance(const gnc_plugin_descriptor& descriptor)
-      : Instance(descriptor, ParamValues(descriptor)) {}
-  Instance(const Instance&) = delete;
-  Instance& operator=(const Instance&) = delete;
-  ~Instance() {
-    if (init_status != GNC_FAILED) d_.fini(memory_);
-    ::operator delete(memory_, std::align_val_t{d_.instance_align});
-  }
-
-  void reset() { d_.reset(memory_); }
-
-  void step(const gnc_sensors& sensors, gnc_state& estimate, float dt_s = dt) {
-    const gnc_context c{sizeof(gnc_context), tick_, float(tick_) * dt_s, dt_s};
-    ++tick_;
-    CHECK(d_.estimator_step(memory_, &c, &sensors, &estimate) == GNC_OK);
-  }
-
-  RecordingHost host;
-  gnc_status init_status = GNC_FAILED;
-
- private:
-  const gnc_plugin_descriptor& d_;
-  void* memory_;
-  uint32_t tick_ = 0;
 };
 
 }  // namespace gnc::test

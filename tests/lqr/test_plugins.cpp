@@ -72,38 +72,20 @@ void check_command(const gnc_command& u, const Eigen::Vector4d& feedback) {
     CHECK(u.moment_B_N_m[i] == Approx(feedback(1 + i)).epsilon(1e-4).scale(1e-3));
 }
 
-// The linearised hover dynamics of digest section 3, physics at 1 kHz, the controller at
-// 119 Hz with the command held in between (as in tests/plugins/test_controllers.cpp).
+// The linearised hover dynamics (fly_linear_hover in tests/plugins/harness.hpp).
 struct Flight {
   gnc_state final;
   float max_tilt_rad = 0.0f;
 };
 
 Flight fly(Instance& controller, gnc_state s, const gnc_state& reference, double duration_s) {
-  const gnc_vehicle v = thesis_quad();
   Flight flight;
-  gnc_command u{};
-  const double physics_dt = 1e-3;
-  double next_control = 0.0;
-  for (int k = 0; k * physics_dt < duration_s; ++k) {
-    const double t = k * physics_dt;
-    if (t >= next_control) {
-      u = controller.control(float(t), s, reference);
-      next_control += 1.0 / 119.0;
-    }
-    const float g = v.gravity_m_s2;
-    const float accel[3] = {-g * s.euler_rad[1], g * s.euler_rad[0],
-                            -(u.thrust_N - v.mass_kg * g) / v.mass_kg};
-    for (int i = 0; i < 3; ++i) {
-      s.omega_B_rad_s[i] += float(physics_dt) * u.moment_B_N_m[i] / v.inertia_kg_m2[4 * i];
-      s.euler_rad[i] += float(physics_dt) * s.omega_B_rad_s[i];
-      s.vel_I_m_s[i] += float(physics_dt) * accel[i];
-      s.pos_I_m[i] += float(physics_dt) * s.vel_I_m_s[i];
-    }
-    flight.max_tilt_rad =
-        std::max({flight.max_tilt_rad, std::abs(s.euler_rad[0]), std::abs(s.euler_rad[1])});
-  }
-  flight.final = s;
+  flight.final = fly_linear_hover(controller, thesis_quad(), s, reference, duration_s,
+                                  [&](double, const gnc_state& now) {
+                                    flight.max_tilt_rad = std::max({flight.max_tilt_rad,
+                                                                    std::abs(now.euler_rad[0]),
+                                                                    std::abs(now.euler_rad[1])});
+                                  });
   return flight;
 }
 

@@ -24,7 +24,8 @@ extern const gnc_plugin_descriptor gnc_plugin_descriptor_Verbatim;
 
 namespace gnc::test {
 
-inline constexpr float deg = 3.14159265358979f / 180.0f;
+inline constexpr double pi = 3.14159265358979323846;
+inline constexpr double deg = pi / 180.0;
 
 // Thesis quad (digest section 4): 0.588 kg, 225 gf motor saturation.
 inline gnc_vehicle thesis_quad() {
@@ -75,6 +76,13 @@ struct RecordingHost {
   RecordingHost() = default;
   RecordingHost(const RecordingHost&) = delete;
   RecordingHost& operator=(const RecordingHost&) = delete;
+
+  // The last value of the signal `name` (REQUIREs that the plugin declared it).
+  float signal(const std::string& name) const {
+    const int h = handle(name);
+    REQUIRE_MESSAGE(h >= 0, "no signal named " << name);
+    return signal_values[size_t(h)];
+  }
 
   int handle(const std::string& name) const {
     for (size_t i = 0; i < signal_names.size(); ++i)
@@ -168,9 +176,15 @@ class Instance {
   }
 
   bool ok() const { return init_status == GNC_OK; }
+  // Stepping an instance whose init failed is a test's own mistake. (No message is built on
+  // the passing path: the allocation tests step through here.)
+  void require_initialised() const {
+    if (!ok()) FAIL("stepping a plugin whose init failed: " << error);
+  }
   void reset() { d_.reset(memory_); }
 
   gnc_state guide(float time_s, const gnc_state& state, float dt_s = nominal_dt_s) {
+    require_initialised();
     const gnc_context c = next_context(time_s, dt_s);
     gnc_state reference;
     std::memset(&reference, 0xA5, sizeof reference);  // every field must be written
@@ -179,6 +193,7 @@ class Instance {
   }
   gnc_command control(float time_s, const gnc_state& state, const gnc_state& reference,
                       float dt_s = nominal_dt_s) {
+    require_initialised();
     const gnc_context c = next_context(time_s, dt_s);
     gnc_command command;
     std::memset(&command, 0xA5, sizeof command);
@@ -187,8 +202,13 @@ class Instance {
   }
   void estimate(float time_s, const gnc_sensors& sensors, gnc_state& estimate,
                 float dt_s = nominal_dt_s) {
+    require_initialised();
     const gnc_context c = next_context(time_s, dt_s);
     CHECK(d_.estimator_step(memory_, &c, &sensors, &estimate) == GNC_OK);
+  }
+  // An estimator step at the next tick's time, tick * dt_s.
+  void step(const gnc_sensors& sensors, gnc_state& state, float dt_s = nominal_dt_s) {
+    estimate(float(tick_) * dt_s, sensors, state, dt_s);
   }
 
   static constexpr float nominal_dt_s = 1.0f / 119.0f;  // thesis flight-controller rate
@@ -209,6 +229,36 @@ class Instance {
 inline gnc_state hover_at(float z_m) {
   gnc_state s{};
   s.pos_I_m[2] = z_m;
+  return s;
+}
+
+// Flies `controller` from `s` towards `reference` on the linearised hover model of digest
+// section 3 (psi = 0): x_ddot = -g theta, y_ddot = g phi, z_ddot = -(T - m g)/m, angular
+// accelerations tau / I. Physics at 1 kHz (explicit Euler), the controller at 119 Hz with its
+// command held in between; observe(t_s, state) after every physics step. Returns the end state.
+template <class Observe>
+gnc_state fly_linear_hover(Instance& controller, const gnc_vehicle& v, gnc_state s,
+                           const gnc_state& reference, double duration_s, Observe&& observe) {
+  gnc_command u{};
+  const double physics_dt = 1e-3;
+  double next_control = 0.0;
+  for (int k = 0; k * physics_dt < duration_s; ++k) {
+    const double t = k * physics_dt;
+    if (t >= next_control) {
+      u = controller.control(float(t), s, reference);
+      next_control += 1.0 / 119.0;
+    }
+    const float g = v.gravity_m_s2;
+    const float accel[3] = {-g * s.euler_rad[1], g * s.euler_rad[0],
+                            -(u.thrust_N - v.mass_kg * g) / v.mass_kg};
+    for (int i = 0; i < 3; ++i) {
+      s.omega_B_rad_s[i] += float(physics_dt) * u.moment_B_N_m[i] / v.inertia_kg_m2[4 * i];
+      s.euler_rad[i] += float(physics_dt) * s.omega_B_rad_s[i];
+      s.vel_I_m_s[i] += float(physics_dt) * accel[i];
+      s.pos_I_m[i] += float(physics_dt) * s.vel_I_m_s[i];
+    }
+    observe(t, s);
+  }
   return s;
 }
 

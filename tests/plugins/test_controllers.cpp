@@ -226,9 +226,7 @@ TEST_CASE("plugins/pid_cascaded: reset restores the behaviour right after init")
   CHECK(std::memcmp(&again, &first, sizeof first) == 0);
 }
 
-// Closed loop on the linearised hover model of digest section 3 (psi = 0): x_ddot = -g theta,
-// y_ddot = g phi, z_ddot = -(T - m g)/m, angular accelerations tau / I. Physics at 1 kHz, the
-// controller at 119 Hz with the command held in between.
+// Closed loop on the linearised hover model (fly_linear_hover in harness.hpp).
 namespace {
 
 struct StepResponse {
@@ -239,33 +237,17 @@ struct StepResponse {
 
 StepResponse fly_step(Instance& controller, const gnc_vehicle& v, int axis, float step_m,
                       float z_m, float duration_s, float settle_from_s) {
-  gnc_state s = hover_at(z_m), reference = hover_at(z_m);
+  gnc_state reference = hover_at(z_m);
   reference.pos_I_m[axis] = step_m;
   StepResponse r;
-  gnc_command u{};
-  const double physics_dt = 1e-3;
-  double next_control = 0.0;
-  for (int k = 0; k * physics_dt < duration_s; ++k) {
-    const double t = k * physics_dt;
-    if (t >= next_control) {
-      u = controller.control(float(t), s, reference);
-      next_control += 1.0 / 119.0;
-    }
-    const float g = v.gravity_m_s2;
-    const float accel[3] = {-g * s.euler_rad[1], g * s.euler_rad[0],
-                            -(u.thrust_N - v.mass_kg * g) / v.mass_kg};
-    for (int i = 0; i < 3; ++i) {
-      s.omega_B_rad_s[i] += float(physics_dt) * u.moment_B_N_m[i] / v.inertia_kg_m2[4 * i];
-      s.euler_rad[i] += float(physics_dt) * s.omega_B_rad_s[i];
-      s.vel_I_m_s[i] += float(physics_dt) * accel[i];
-      s.pos_I_m[i] += float(physics_dt) * s.vel_I_m_s[i];
-    }
+  const auto observe = [&](double t, const gnc_state& s) {
     const float error = std::abs(s.pos_I_m[axis] - step_m);
     if (r.rise_90_s < 0.0f && s.pos_I_m[axis] >= 0.9f * step_m) r.rise_90_s = float(t);
     if (t >= settle_from_s) r.worst_error_after = std::max(r.worst_error_after, error);
     r.max_tilt_rad =
         std::max({r.max_tilt_rad, std::abs(s.euler_rad[0]), std::abs(s.euler_rad[1])});
-  }
+  };
+  fly_linear_hover(controller, v, hover_at(z_m), reference, duration_s, observe);
   return r;
 }
 
