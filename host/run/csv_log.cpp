@@ -26,26 +26,28 @@ CsvLog::~CsvLog() {
 
 void CsvLog::begin(const std::vector<Column>& columns) {
   std::string header;
-  is_float_.clear();
+  numbers_.clear();
   for (const Column& c : columns) {
     if (!header.empty()) header += ',';
     header += c.name;
-    is_float_.push_back(c.is_float);
+    numbers_.push_back(c.number);
   }
   header += '\n';
   std::fwrite(header.data(), 1, header.size(), file_);
 }
 
 void CsvLog::row(const double* values) {
-  const std::size_t worst = is_float_.size() * (max_number_chars + 1) + 1;
+  const std::size_t worst = numbers_.size() * (max_number_chars + 1) + 1;
   if (used_ + worst > buffer_.size()) flush();
   char* out = buffer_.data() + used_;
   char* const limit = buffer_.data() + buffer_.size();
-  for (std::size_t i = 0; i < is_float_.size(); ++i) {
+  for (std::size_t i = 0; i < numbers_.size(); ++i) {
     if (i) *out++ = ',';
-    const auto r = is_float_[i] ? std::to_chars(out, limit, float(values[i]))
-                                : std::to_chars(out, limit, values[i]);
-    out = r.ptr;
+    switch (numbers_[i]) {
+      case Number::float64: out = std::to_chars(out, limit, values[i]).ptr; break;
+      case Number::float32: out = std::to_chars(out, limit, float(values[i])).ptr; break;
+      case Number::integer: out = std::to_chars(out, limit, int64_t(values[i])).ptr; break;
+    }
   }
   *out++ = '\n';
   used_ = std::size_t(out - buffer_.data());

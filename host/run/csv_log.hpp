@@ -9,9 +9,14 @@
 
 namespace gnc::run {
 
+// How a column's numbers are written: a value that came through the ABI as float in float's
+// shortest form (no spurious digits of the double it is carried in), a count or flag as an
+// integer (tick 100000, not 1e+05).
+enum class Number : unsigned char { float64, float32, integer };
+
 struct Column {
-  std::string name;   // with its unit, e.g. "z_m"
-  bool is_float;      // the value came through the ABI as float: written as float
+  std::string name;  // with its unit, e.g. "z_m"
+  Number number;
 };
 
 class LogSink {
@@ -34,7 +39,7 @@ class CsvLog final : public LogSink {
   void flush();
   std::filesystem::path path_;
   std::FILE* file_ = nullptr;
-  std::vector<bool> is_float_;
+  std::vector<Number> numbers_;
   std::vector<char> buffer_;  // fixed capacity: rows are formatted in place, no allocation
   std::size_t used_ = 0;
 };

@@ -42,30 +42,31 @@ gnc_state to_abi_state(const sim::State& x) {
 }
 
 std::vector<Column> log_columns(const SignalTable& signals) {
-  std::vector<Column> c = {{"t_s", false}, {"tick", false}};
+  using enum Number;
+  std::vector<Column> c = {{"t_s", float64}, {"tick", integer}};
   const char* state[] = {"x_m", "y_m", "z_m", "phi_rad", "theta_rad", "psi_rad",
                          "vx_m_s", "vy_m_s", "vz_m_s", "p_rad_s", "q_rad_s", "r_rad_s"};
-  for (const char* s : state) c.push_back({s, false});
-  for (const char* s : state) c.push_back({fmt::format("est_{}", s), true});
-  for (const char* s : state) c.push_back({fmt::format("ref_{}", s), true});
+  for (const char* s : state) c.push_back({s, float64});
+  for (const char* s : state) c.push_back({fmt::format("est_{}", s), float32});
+  for (const char* s : state) c.push_back({fmt::format("ref_{}", s), float32});
   // truth - estimate, angles wrapped (meaningful for the fields the navigation chain writes)
-  for (const char* s : state) c.push_back({fmt::format("err_{}", s), true});
+  for (const char* s : state) c.push_back({fmt::format("err_{}", s), float32});
   for (const char* s : {"cmd_thrust_N", "cmd_tau_phi_N_m", "cmd_tau_theta_N_m", "cmd_tau_psi_N_m",
                         "motor1_cmd_N", "motor2_cmd_N", "motor3_cmd_N", "motor4_cmd_N"})
-    c.push_back({s, true});
-  for (const char* s : {"motor1_N", "motor2_N", "motor3_N", "motor4_N"}) c.push_back({s, false});
+    c.push_back({s, float32});
+  for (const char* s : {"motor1_N", "motor2_N", "motor3_N", "motor4_N"}) c.push_back({s, float64});
   for (const char* s : {"accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2", "gyro_x_rad_s",
                         "gyro_y_rad_s", "gyro_z_rad_s", "mag_x_uT", "mag_y_uT", "mag_z_uT",
                         "baro_alt_m", "range_m", "flow_x_m_s", "flow_y_m_s"})
-    c.push_back({s, true});
-  c.push_back({"flow_valid", false});
-  c.push_back({"saturated", false});
-  c.push_back({"on_ground", false});
-  c.push_back({"mode", false});  // 0 calibrating, 1 flying, 2 recovery, 3 shutdown
+    c.push_back({s, float32});
+  c.push_back({"flow_valid", integer});
+  c.push_back({"saturated", integer});
+  c.push_back({"on_ground", integer});
+  c.push_back({"mode", integer});  // 0 calibrating, 1 flying, 2 recovery, 3 shutdown
   for (std::size_t i = 0; i < signals.names.size(); ++i)
     c.push_back({signals.units[i].empty() ? signals.names[i]
                                           : fmt::format("{}_{}", signals.names[i], signals.units[i]),
-                 true});
+                 float32});
   return c;
 }
 
