@@ -61,7 +61,9 @@ struct Group {
 std::vector<Group> drawn_groups(const std::vector<ReportRun>& runs) {
   std::vector<Group> groups;
   for (const ReportRun& run : runs) {
-    if (run.log_csv.empty() || !fs::exists(run.log_csv)) continue;
+    // An empty log: the run's process died before writing anything (its failure is reported).
+    std::error_code error;
+    if (run.log_csv.empty() || fs::file_size(run.log_csv, error) == 0 || error) continue;
     auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) { return g.name == run.variant; });
     if (it == groups.end()) it = groups.insert(groups.end(), Group{run.variant, {}});
     it->runs.push_back(&run);

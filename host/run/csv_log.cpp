@@ -33,7 +33,9 @@ void CsvLog::begin(const std::vector<Column>& columns) {
     numbers_.push_back(c.number);
   }
   header += '\n';
-  std::fwrite(header.data(), 1, header.size(), file_);
+  // Out at once: a run that crashes before its first full buffer still leaves a readable log.
+  if (std::fwrite(header.data(), 1, header.size(), file_) != header.size() || std::fflush(file_) != 0)
+    throw Error(fmt::format("writing the log '{}' failed: {}", path_.string(), std::strerror(errno)));
 }
 
 void CsvLog::row(const double* values) {

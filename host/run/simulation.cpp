@@ -111,6 +111,7 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   const gnc_sensors& sensors = sensor_suite.readings();
 
   sim::State x = sc.initial_state;
+  sim::TrigCarry trig_carry;
   bool on_ground = sc.simulation.ground && x[sim::Z] >= 0;
   sim::MotorLag motors(sc.actuators.motor_time_constant_s);
   std::array<double, 4> motor_command_N{};
@@ -141,10 +142,11 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
 
     // Sensors sample the truth at their own instants and hold the value until the next one.
     if (sensor_suite.due(t)) {
+      const sim::EulerTrig& trig = trig_carry.of(x);
       const Eigen::Vector3d accel_I =
           on_ground ? Eigen::Vector3d::Zero()
-                    : Eigen::Vector3d(sim::state_derivative(model, vehicle, x, u).segment<3>(sim::VX));
-      sensor_suite.sample(t, sim::ideal_sensors(x, accel_I, local_g, mag_field_I_uT), height_m);
+                    : Eigen::Vector3d(sim::state_derivative(model, vehicle, x, trig, u).segment<3>(sim::VX));
+      sensor_suite.sample(t, sim::ideal_sensors(x, trig, accel_I, local_g, mag_field_I_uT), height_m);
     }
 
     if (flight_clock.due(t)) {
@@ -217,7 +219,7 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
     const Eigen::Vector3d external_force_I_N = u.external_force_I_N;
     u = sim::wrench_from_motors(vehicle, thrust_N);
     u.external_force_I_N = external_force_I_N;
-    x = sim::rk4_step(model, vehicle, x, u, dt);
+    x = sim::rk4_step(model, vehicle, x, u, dt, trig_carry);
     motors.advance(motor_command_N, dt);
     if (physics_step) {
       // Process noise and wind evolve on the physics grid, whatever other events fall between.

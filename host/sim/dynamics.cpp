@@ -3,44 +3,10 @@
 #include <cmath>
 
 namespace gnc::sim {
+
+EulerTrig euler_trig(const State& x) { return euler_trig(x[PHI], x[THETA], x[PSI]); }
+
 namespace {
-
-// sin and cos of the Euler angles [phi, theta, psi].
-struct EulerTrig {
-  double s[3], c[3];
-};
-
-EulerTrig euler_trig(const State& x) {
-  EulerTrig t;
-  for (int i = 0; i < 3; ++i) {
-    t.s[i] = std::sin(x[PHI + i]);
-    t.c[i] = std::cos(x[PHI + i]);
-  }
-  return t;
-}
-
-// The trig of the angles a + d from that of a, by the angle-addition formulas. An RK4 stage moves
-// the angles by h/2 or h times a rate (about 1e-3 rad), where the Taylor series of sin d and cos d
-// to d^7 and d^8 are exact to 6e-18 (|d| <= 0.05), three times cheaper than a sincos; larger
-// steps take the library's.
-EulerTrig shifted(const EulerTrig& a, const double* d) {
-  EulerTrig t;
-  for (int i = 0; i < 3; ++i) {
-    double sd, cd;
-    if (std::abs(d[i]) <= 0.05) {
-      const double d2 = d[i] * d[i];
-      // Horner form with the reciprocals folded in: multiplications, no divisions.
-      sd = d[i] * (1 - d2 * (1.0 / 6) * (1 - d2 * (1.0 / 20) * (1 - d2 * (1.0 / 42))));
-      cd = 1 - d2 * 0.5 * (1 - d2 * (1.0 / 12) * (1 - d2 * (1.0 / 30) * (1 - d2 * (1.0 / 56))));
-    } else {
-      sd = std::sin(d[i]);
-      cd = std::cos(d[i]);
-    }
-    t.s[i] = a.s[i] * cd + a.c[i] * sd;
-    t.c[i] = a.c[i] * cd - a.s[i] * sd;
-  }
-  return t;
-}
 
 // Digest section 3. Off-diagonal inertia terms are ignored, as in the thesis model.
 State nonlinear_derivative(const Vehicle& vehicle, const State& x, const EulerTrig& trig,
@@ -95,8 +61,8 @@ State rk4(const Derivative& f, const State& x, double dt_s) {
 
 // The nonlinear stages share the trig of the step's start: each stage's angles are the start's
 // plus a small increment (see shifted()).
-State rk4_nonlinear(const Vehicle& vehicle, const State& x, const Wrench& u, double dt_s) {
-  const EulerTrig trig = euler_trig(x);
+State rk4_nonlinear(const Vehicle& vehicle, const State& x, const EulerTrig& trig,
+                    const Wrench& u, double dt_s) {
   auto stage = [&](double h, const State& k) {
     const Eigen::Vector3d d = h * k.segment<3>(PHI);
     return nonlinear_derivative(vehicle, x + h * k, shifted(trig, d.data()), u);
@@ -111,8 +77,31 @@ State rk4_nonlinear(const Vehicle& vehicle, const State& x, const Wrench& u, dou
 }  // namespace
 
 State state_derivative(Model model, const Vehicle& vehicle, const State& x, const Wrench& u) {
+  return state_derivative(model, vehicle, x, euler_trig(x), u);
+}
+
+State state_derivative(Model model, const Vehicle& vehicle, const State& x,
+                       const EulerTrig& trig, const Wrench& u) {
   return model == Model::linear ? linear_derivative(vehicle, x, u)
-                                : nonlinear_derivative(vehicle, x, euler_trig(x), u);
+                                : nonlinear_derivative(vehicle, x, trig, u);
+}
+
+const EulerTrig& TrigCarry::of(const State& x) {
+  const bool carried = x[PHI] == angles_[0] && x[THETA] == angles_[1] && x[PSI] == angles_[2];
+  if (!carried || steps_ >= refresh_steps) {
+    trig_ = euler_trig(x);
+    for (int i = 0; i < 3; ++i) angles_[i] = x[PHI + i];
+    steps_ = 0;
+  }
+  return trig_;
+}
+
+void TrigCarry::advance(const State& x_new) {
+  // x_new's angles minus the carried ones: exact (Sterbenz) for the close values of one step.
+  const double d[3] = {x_new[PHI] - angles_[0], x_new[THETA] - angles_[1], x_new[PSI] - angles_[2]};
+  trig_ = shifted(trig_, d);
+  for (int i = 0; i < 3; ++i) angles_[i] = x_new[PHI + i];
+  ++steps_;
 }
 
 // The model is dispatched once per step, not per stage, so each stage inlines its derivative.
@@ -120,7 +109,15 @@ State rk4_step(Model model, const Vehicle& vehicle, const State& x, const Wrench
   if (model == Model::linear) {
     return rk4([&](const State& s) { return linear_derivative(vehicle, s, u); }, x, dt_s);
   }
-  return rk4_nonlinear(vehicle, x, u, dt_s);
+  return rk4_nonlinear(vehicle, x, euler_trig(x), u, dt_s);
+}
+
+State rk4_step(Model model, const Vehicle& vehicle, const State& x, const Wrench& u, double dt_s,
+               TrigCarry& carry) {
+  if (model == Model::linear) return rk4_step(model, vehicle, x, u, dt_s);
+  const State x_new = rk4_nonlinear(vehicle, x, carry.of(x), u, dt_s);
+  carry.advance(x_new);
+  return x_new;
 }
 
 }  // namespace gnc::sim

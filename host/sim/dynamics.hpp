@@ -3,7 +3,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
+#include "sim/rotation.hpp"
 #include "sim/vehicle.hpp"
 
 namespace gnc::sim {
@@ -28,8 +30,32 @@ enum class Model { linear, nonlinear };
 // Both use only the diagonal of the inertia (digest section 3); the nonlinear model is singular
 // at theta = +-pi/2 (Euler-angle kinematics).
 State state_derivative(Model model, const Vehicle& vehicle, const State& x, const Wrench& u);
+// The same with the sin and cos of x's Euler angles given.
+State state_derivative(Model model, const Vehicle& vehicle, const State& x,
+                       const EulerTrig& trig, const Wrench& u);
+
+EulerTrig euler_trig(const State& x);
+
+// The Euler-angle trig of the state the integrator produced last, carried from one step to the
+// next by angle addition instead of three sincos per step. Computed afresh every 32 steps (so
+// rounding cannot build up past about 1e-15) and whenever the angles were changed from outside
+// (ground contact). One per simulated vehicle.
+class TrigCarry {
+ public:
+  const EulerTrig& of(const State& x);  // sin and cos of x's angles
+  void advance(const State& x_new);     // x_new: the state a step from of()'s state reached
+
+ private:
+  static constexpr int refresh_steps = 32;
+  double angles_[3] = {NAN, NAN, NAN};  // the angles trig_ belongs to; NaN: none yet
+  EulerTrig trig_{};
+  int steps_ = 0;
+};
 
 // One classical 4th-order Runge-Kutta step of length dt_s with u held constant.
 State rk4_step(Model model, const Vehicle& vehicle, const State& x, const Wrench& u, double dt_s);
+// The same, taking the step's starting trig from `carry` and carrying it to the result.
+State rk4_step(Model model, const Vehicle& vehicle, const State& x, const Wrench& u, double dt_s,
+               TrigCarry& carry);
 
 }  // namespace gnc::sim

@@ -7,7 +7,13 @@ namespace gnc::sim {
 SensorTruth ideal_sensors(const State& x, const Eigen::Vector3d& accel_I_m_s2,
                           double gravity_m_s2, const Eigen::Vector3d& mag_field_I_uT,
                           const SensorLimits& limits) {
-  const Eigen::Matrix3d R_BI = rotation_BI(x[PHI], x[THETA], x[PSI]);
+  return ideal_sensors(x, euler_trig(x), accel_I_m_s2, gravity_m_s2, mag_field_I_uT, limits);
+}
+
+SensorTruth ideal_sensors(const State& x, const EulerTrig& trig, const Eigen::Vector3d& accel_I_m_s2,
+                          double gravity_m_s2, const Eigen::Vector3d& mag_field_I_uT,
+                          const SensorLimits& limits) {
+  const Eigen::Matrix3d R_BI = rotation_BI(trig);
   const double height_m = -x[Z];
   // Cosine of the angle between body z (the sensors look along it) and the vertical.
   const double cos_tilt = R_BI(2, 2);

@@ -29,5 +29,9 @@ struct SensorLimits {
 SensorTruth ideal_sensors(const State& x, const Eigen::Vector3d& accel_I_m_s2,
                           double gravity_m_s2, const Eigen::Vector3d& mag_field_I_uT,
                           const SensorLimits& limits = {});
+// The same with the sin and cos of x's Euler angles given.
+SensorTruth ideal_sensors(const State& x, const EulerTrig& trig, const Eigen::Vector3d& accel_I_m_s2,
+                          double gravity_m_s2, const Eigen::Vector3d& mag_field_I_uT,
+                          const SensorLimits& limits = {});
 
 }  // namespace gnc::sim

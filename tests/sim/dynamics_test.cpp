@@ -257,3 +257,27 @@ TEST_CASE("sim/dynamics: the RK4 step equals textbook RK4 on the derivative to r
     CHECK((fast - plain).cwiseAbs().maxCoeff() <= 1e-14 * (1 + x.cwiseAbs().maxCoeff() + rate_rad_s));
   }
 }
+
+// The carried trig replaces the sincos at each step's start: it must stay the trig of the
+// state's angles (to rounding) over a long tumbling flight, and start afresh when the angles
+// are changed between steps.
+TEST_CASE("sim/dynamics: steps with a TrigCarry match steps without one to rounding") {
+  const Vehicle quad = thesis_quad();
+  State start = State::Zero();
+  start.segment<3>(PHI) << 0.3, -0.2, 3.0;
+  start.segment<3>(P) << 4.0, -3.0, 5.0;  // tumbling: every angle sweeps through many turns
+  const Wrench u = wrench(6.5, 2e-4, -1e-4, 5e-5);
+  State plain = start, carried = start;
+  TrigCarry carry;
+  for (int k = 0; k < 5000; ++k) {
+    plain = rk4_step(Model::nonlinear, quad, plain, u, physics_dt_s);
+    carried = rk4_step(Model::nonlinear, quad, carried, u, physics_dt_s, carry);
+    if (k == 2500) plain[PHI] = carried[PHI] = 0.1;  // moved from outside, as the ground does
+  }
+  CHECK((carried - plain).cwiseAbs().maxCoeff() < 1e-11);
+  const EulerTrig& trig = carry.of(carried);
+  for (int i = 0; i < 3; ++i) {
+    CHECK(trig.s[i] == doctest::Approx(std::sin(carried[PHI + i])).epsilon(1e-14).scale(1));
+    CHECK(trig.c[i] == doctest::Approx(std::cos(carried[PHI + i])).epsilon(1e-14).scale(1));
+  }
+}
