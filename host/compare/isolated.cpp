@@ -136,6 +136,22 @@ bool has_exited(pid_t pid) {
   return ::waitid(P_PID, id_t(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid;
 }
 
+// A run past its timeout: SIGTERM first, so that its log writes the rows it holds (csv_log.hpp),
+// then SIGKILL if it has not gone within a second.
+void stop(const Child& c) {
+  ::kill(c.pid, SIGTERM);
+  const auto deadline = Clock::now() + std::chrono::seconds(1);
+  while (!has_exited(c.pid) && Clock::now() < deadline) {
+    if (c.pidfd >= 0) {
+      pollfd p{c.pidfd, POLLIN, 0};
+      ::poll(&p, 1, 1000);
+    } else {
+      ::usleep(10'000);
+    }
+  }
+  ::kill(c.pid, SIGKILL);  // gone already: harmless, the zombie is reaped next
+}
+
 }  // namespace
 
 void run_isolated(std::size_t count, const std::function<std::string(std::size_t)>& task,
@@ -187,7 +203,7 @@ void run_isolated(std::size_t count, const std::function<std::string(std::size_t
         ++i;
         continue;
       }
-      if (timed_out) ::kill(c.pid, SIGKILL);
+      if (timed_out) stop(c);
       const std::size_t index = c.index;
       ChildExit e = reap(c, timed_out);
       running.erase(running.begin() + std::ptrdiff_t(i));

@@ -20,7 +20,7 @@ struct ChildExit {
 
 struct Isolation {
   unsigned jobs = 1;        // children at a time, >= 1
-  double timeout_s = 120;   // wall time after which a child is killed (SIGKILL)
+  double timeout_s = 120;   // wall time after which a child is stopped (SIGTERM, 1 s later SIGKILL)
 };
 
 // Runs task(0) .. task(count - 1), each in a fresh child forked from the caller, at most

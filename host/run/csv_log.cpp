@@ -1,8 +1,12 @@
 #include "run/csv_log.hpp"
 
+#include <cerrno>
 #include <charconv>
+#include <csignal>
 #include <cstring>
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include "common/error.hpp"
 
@@ -11,17 +15,69 @@ namespace gnc::run {
 namespace {
 constexpr std::size_t buffer_bytes = 1 << 16;
 constexpr std::size_t max_number_chars = 32;  // "-1.2345678901234567e-308" fits
+
+// The log the fatal-signal handler saves; the most recently begun one when several are open.
+std::atomic<const CsvLog*> open_log{nullptr};
+
+constexpr int saved_signals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTERM};
+struct sigaction previous_action[NSIG];
+
+void on_fatal_signal(int signal) {
+  if (const CsvLog* log = open_log.load()) log->write_pending_on_signal();
+  // The previous disposition (the default: die by this signal, core or not) takes over.
+  sigaction(signal, &previous_action[signal], nullptr);
+  raise(signal);
+}
+
+void install_handler_once() {
+  static const bool installed = [] {
+    struct sigaction action {};
+    action.sa_handler = &on_fatal_signal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND | SA_NODEFER;
+    for (int signal : saved_signals) sigaction(signal, &action, &previous_action[signal]);
+    return true;
+  }();
+  (void)installed;
+}
 }  // namespace
 
 CsvLog::CsvLog(const std::filesystem::path& file) : path_(file), buffer_(buffer_bytes) {
-  file_ = std::fopen(file.c_str(), "wb");
-  if (!file_)
+  fd_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0)
     throw Error(fmt::format("cannot write the log '{}': {}; check the output folder",
                             file.string(), std::strerror(errno)));
 }
 
 CsvLog::~CsvLog() {
-  if (file_) std::fclose(file_);
+  const CsvLog* self = this;
+  open_log.compare_exchange_strong(self, nullptr);
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void CsvLog::write_all(const char* data, std::size_t size) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd_, data, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw Error(fmt::format("writing the log '{}' failed: {}", path_.string(),
+                              n < 0 ? std::strerror(errno) : "nothing written"));
+    data += n;
+    size -= std::size_t(n);
+  }
+}
+
+void CsvLog::write_pending_on_signal() const {
+  if (writing_ || fd_ < 0) return;  // interrupted mid-write: what is written stays
+  const char* data = buffer_.data();
+  std::size_t size = used_;
+  while (size > 0) {
+    const ssize_t n = ::write(fd_, data, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;
+    data += n;
+    size -= std::size_t(n);
+  }
 }
 
 void CsvLog::begin(const std::vector<Column>& columns) {
@@ -33,15 +89,17 @@ void CsvLog::begin(const std::vector<Column>& columns) {
     numbers_.push_back(c.number);
   }
   header += '\n';
-  // Out at once: a run that crashes before its first full buffer still leaves a readable log.
-  if (std::fwrite(header.data(), 1, header.size(), file_) != header.size() || std::fflush(file_) != 0)
-    throw Error(fmt::format("writing the log '{}' failed: {}", path_.string(), std::strerror(errno)));
+  // Out at once, so that even a run that crashes on its first tick leaves a readable log.
+  write_all(header.data(), header.size());
+  install_handler_once();
+  open_log = this;
 }
 
 void CsvLog::row(const double* values) {
   const std::size_t worst = numbers_.size() * (max_number_chars + 1) + 1;
   if (used_ + worst > buffer_.size()) flush();
-  char* out = buffer_.data() + used_;
+  char* const start = buffer_.data() + used_;
+  char* out = start;
   char* const limit = buffer_.data() + buffer_.size();
   for (std::size_t i = 0; i < numbers_.size(); ++i) {
     if (i) *out++ = ',';
@@ -52,19 +110,21 @@ void CsvLog::row(const double* values) {
     }
   }
   *out++ = '\n';
-  used_ = std::size_t(out - buffer_.data());
+  used_ = std::size_t(out - buffer_.data());  // the row is complete: the handler may write it
 }
 
 void CsvLog::flush() {
-  if (used_ && std::fwrite(buffer_.data(), 1, used_, file_) != used_)
-    throw Error(fmt::format("writing the log '{}' failed: {}", path_.string(), std::strerror(errno)));
+  // Until used_ is back at 0 the handler must not write these rows a second time.
+  writing_ = true;
+  write_all(buffer_.data(), used_);
   used_ = 0;
+  writing_ = false;
 }
 
 void CsvLog::end() {
   flush();
-  if (std::fflush(file_) != 0)
-    throw Error(fmt::format("writing the log '{}' failed: {}", path_.string(), std::strerror(errno)));
+  const CsvLog* self = this;
+  open_log.compare_exchange_strong(self, nullptr);
 }
 
 }  // namespace gnc::run

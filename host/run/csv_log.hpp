@@ -1,8 +1,12 @@
 // The run log: one CSV row per flight-computer tick. Numbers are written in their shortest
 // round-trip form (std::to_chars), so the same run gives a byte-identical file.
+//
+// Nothing is lost when a plugin crashes the process: while a log is open, a fatal signal
+// (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT) or SIGTERM (compare's timeout) first writes the
+// rows buffered so far, then takes its previous course. POSIX.
 #pragma once
 
-#include <cstdio>
+#include <atomic>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -31,17 +35,25 @@ class CsvLog final : public LogSink {
  public:
   explicit CsvLog(const std::filesystem::path& file);  // throws gnc::Error if it cannot open
   ~CsvLog() override;
+  CsvLog(const CsvLog&) = delete;
+  CsvLog& operator=(const CsvLog&) = delete;
   void begin(const std::vector<Column>& columns) override;
   void row(const double* values) override;
   void end() override;
 
+  // From the signal handler: the complete rows not yet written, with write(2) alone.
+  void write_pending_on_signal() const;
+
  private:
   void flush();
+  void write_all(const char* data, std::size_t size);
   std::filesystem::path path_;
-  std::FILE* file_ = nullptr;
+  int fd_ = -1;
   std::vector<Number> numbers_;
   std::vector<char> buffer_;  // fixed capacity: rows are formatted in place, no allocation
-  std::size_t used_ = 0;
+  // Bytes of complete rows in buffer_; set only once a row is complete. Atomic for the handler.
+  std::atomic<std::size_t> used_ = 0;
+  std::atomic<bool> writing_ = false;  // a write is under way: the handler leaves it alone
 };
 
 }  // namespace gnc::run

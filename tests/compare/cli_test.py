@@ -108,6 +108,12 @@ def isolates_segfault_hang_and_nan():
                 fail(f"{v}/seed_{x['seed']}/metrics.json disagrees with runs.csv")
         if v == "good" and os.path.getsize(f"{folder}/good/seed_{x['seed']}/log.csv") == 0:
             fail("a good run's log is empty")
+        # A crashed or stopped run keeps its log up to the moment it misbehaved (t = 1 s).
+        with open(f"{folder}/{v}/seed_{x['seed']}/log.csv") as f:
+            lines = [line for line in f.read().split("\n") if line]
+        last_t = float(lines[-1].split(",")[0]) if len(lines) > 1 else -1.0
+        if v in ("segfault", "hang") and not 0.95 <= last_t < 1.0:
+            fail(f"{v} seed {x['seed']}: its log ends at t = {last_t} s, not just before 1 s")
     with open(f"{folder}/summary.json") as f:
         variants = {v["name"]: v for v in json.load(f)["variants"]}
     if (variants["good"]["completed"], variants["segfault"]["signalled"], variants["hang"]["timed_out"],
