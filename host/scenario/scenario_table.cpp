@@ -177,6 +177,13 @@ Environment read_environment(const Section& section) {
     read_vector_into(*wind, "steady_m_s", any_number, environment.wind.steady_I_m_s);
     read_into(*wind, "turbulence_at_6m_m_s", non_negative, environment.wind.turbulence_wind_at_6m_m_s);
     read_into(*wind, "drag_coeff_N_s_m", non_negative, environment.wind.drag_coeff_N_s_m);
+    // Wind acts on the vehicle only through drag: without it the table would do nothing.
+    const bool windy = environment.wind.steady_I_m_s != Eigen::Vector3d::Zero() ||
+                       environment.wind.turbulence_wind_at_6m_m_s > 0;
+    if (windy && environment.wind.drag_coeff_N_s_m == 0)
+      section.reader().fail(wind->table().source(), wind->path(),
+                            "wind moves the vehicle only through drag, and drag_coeff_N_s_m is 0; "
+                            "set drag_coeff_N_s_m > 0 (e.g. 0.1 N s/m)");
   }
   return environment;
 }
@@ -271,7 +278,7 @@ std::vector<PluginChoice> read_navigation(const Section& top, const plugins::Reg
 }
 
 // One [[fault]] entry: `type`, `start_s`, optional `duration_s`, and the keys of its type.
-sim::Fault read_fault(const Section& section, double duration_s) {
+sim::Fault read_fault(const Section& section, double duration_s, double drag_coeff_N_s_m) {
   using sim::FaultKind;
   const std::vector<std::string> types = {"motor_loss", "thrust_degradation", "esc_oscillation",
                                           "sensor_dropout", "sensor_freeze", "gyro_bias_step",
@@ -335,11 +342,17 @@ sim::Fault read_fault(const Section& section, double duration_s) {
     f.vector = Eigen::Vector3d(v[0], v[1], v[2]);
   };
   if (f.kind == FaultKind::gyro_bias_step) vector("bias_rad_s", "give the bias per axis in rad/s");
-  if (f.kind == FaultKind::wind_gust) vector("velocity_m_s", "give the wind [north, east, down] in m/s");
+  if (f.kind == FaultKind::wind_gust) {
+    vector("velocity_m_s", "give the wind [north, east, down] in m/s");
+    if (drag_coeff_N_s_m == 0)
+      section.reader().fail(section.find("type")->source(), section.key_path("type"),
+                            "a wind gust moves the vehicle only through drag, and [environment.wind] "
+                            "drag_coeff_N_s_m is 0; set it > 0 (e.g. 0.1 N s/m)");
+  }
   return f;
 }
 
-std::vector<sim::Fault> read_faults(const Section& top, double duration_s) {
+std::vector<sim::Fault> read_faults(const Section& top, double duration_s, double drag_coeff_N_s_m) {
   std::vector<sim::Fault> faults;
   const toml::node* node = top.find("fault");
   if (!node) return faults;
@@ -349,7 +362,8 @@ std::vector<sim::Fault> read_faults(const Section& top, double duration_s) {
                       fmt::format("expected [[fault]] tables, got {}", describe(*node)));
   for (std::size_t i = 0; i < array->size(); ++i)
     faults.push_back(read_fault(
-        Section(top.reader(), *array->get(i)->as_table(), fmt::format("fault[{}]", i)), duration_s));
+        Section(top.reader(), *array->get(i)->as_table(), fmt::format("fault[{}]", i)), duration_s,
+        drag_coeff_N_s_m));
   return faults;
 }
 
@@ -436,7 +450,8 @@ Scenario scenario_from_table(const toml::table& table, const fs::path& file, std
       GNC_KIND_CONTROLLER, registry);
   if (auto section = top.subtable("recovery_controller"))
     scenario.recovery_controller = read_plugin_slot(*section, GNC_KIND_CONTROLLER, registry);
-  scenario.faults = read_faults(top, scenario.simulation.duration_s);
+  scenario.faults =
+      read_faults(top, scenario.simulation.duration_s, scenario.environment.wind.drag_coeff_N_s_m);
   scenario.warnings = check_navigation_chain(scenario.navigation, scenario.simulation.feedback);
   return scenario;
 }

@@ -46,6 +46,10 @@ cli_error(plugin_produces_nan 3 "t = 1\\.0+ s: controller 'test\\.nan_after_1s' 
           ENV "GNC_PLUGIN_PATH=${fixtures}/faulty" COMMAND run ${t}/nan.toml -o "${CMAKE_CURRENT_BINARY_DIR}/out/nan")
 cli_error(fault_on_motor_5 1 "fault_motor_5\\.toml:15:9: fault\\[0\\]\\.motor: .*5" COMMAND check ${t}/fault_motor_5.toml)
 cli_error(fault_after_the_end 1 "fault_after_end\\.toml:16:11: fault\\[0\\]\\.start_s: .*after the run ends" COMMAND check ${t}/fault_after_end.toml)
+cli_error(gust_without_drag 1 "gust_without_drag\\.toml:15:8: fault\\[0\\]\\.type: a wind gust moves the vehicle only through drag.*drag_coeff_N_s_m"
+          COMMAND check ${t}/gust_without_drag.toml)
+cli_error(wind_without_drag 1 "wind_without_drag\\.toml:8:1: environment\\.wind: wind moves the vehicle only through drag.*drag_coeff_N_s_m > 0"
+          COMMAND check ${t}/wind_without_drag.toml)
 cli_error(negative_noise_density 1 "negative_noise_density\\.toml:15:33: sensors\\.imu\\.gyro_noise_density_rad_s_rtHz: expected a number >= 0"
           COMMAND check ${t}/negative_noise_density.toml)
 cli_error(unknown_sensor 1 "unknown_sensor\\.toml:13:10: sensors\\.barometr: unknown sensor.*did you mean 'barometer'"

@@ -506,3 +506,67 @@ plugin = "gnclab.lqr_full"
     CHECK(r.metrics.max_tilt_deg < 15.0);
   }
 }
+
+namespace {
+// A hover at 1 m under the cascaded PID with drag on, and whatever wind `extra` adds.
+std::string hover_in_wind(const std::string& extra) {
+  return R"(
+[vehicle]
+preset = "thesis-quad"
+[simulation]
+duration_s = 20.0
+[initial]
+position_m = [0.0, 0.0, -1.0]
+[flight_computer]
+calibration_s = 0.0
+[guidance]
+plugin = "gnclab.go_to_point"
+[controller]
+plugin = "gnclab.pid_cascaded"
+)" + extra;
+}
+}  // namespace
+
+TEST_CASE("wind: holding station in a steady wind leans into it by asin(k v / m g)") {
+  MemoryLog log;
+  REQUIRE(fly(write_scenario("steady_wind", hover_in_wind(R"(
+[environment.wind]
+steady_m_s = [2.0, 0.0, 0.0]
+drag_coeff_N_s_m = 0.1
+)")),
+              &log)
+              .status == RunStatus::completed);
+  // Balance of the drag k (v_wind - v) = 0.2 N north with the thrust's horizontal part: the
+  // nose comes up (theta > 0 tilts the thrust south) by asin(0.2 / (m g)) = 1.99 deg.
+  const double expected_rad = std::asin(0.1 * 2.0 / (m * g));
+  CHECK(log.last("theta_rad") == doctest::Approx(expected_rad).epsilon(0.02));
+  CHECK(std::abs(log.last("phi_rad")) < 1e-4);
+  CHECK(std::abs(log.last("vx_m_s")) < 1e-3);
+}
+
+TEST_CASE("wind: a gust fault pushes the vehicle downwind while it blows, and only then") {
+  const auto fly_with = [](const std::string& name, const std::string& gust) {
+    MemoryLog log;
+    REQUIRE(fly(write_scenario(name, hover_in_wind("[environment.wind]\ndrag_coeff_N_s_m = 0.1\n" + gust)),
+                &log)
+                .status == RunStatus::completed);
+    double before = 0, during = 0;  // the largest |x| before the gust and up to 3 s after it
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      const double t = log.at(i, "t_s"), x = std::abs(log.at(i, "x_m"));
+      if (t < 5.0) before = std::max(before, x);
+      else if (t < 9.0) during = std::max(during, x);
+    }
+    return std::pair{before, during};
+  };
+  const auto [calm_before, calm_during] = fly_with("calm", "");
+  const auto [gust_before, gust_during] = fly_with("gust", R"(
+[[fault]]
+type = "wind_gust"
+start_s = 5.0
+duration_s = 1.0
+velocity_m_s = [3.0, 0.0, 0.0]
+)");
+  CHECK(gust_before == calm_before);  // nothing before it starts
+  CHECK(calm_during < 1e-4);  // float rounding of the mixer leaves micrometres
+  CHECK(gust_during > 0.01);  // 0.3 N for 1 s on 0.588 kg, resisted by the controller
+}
