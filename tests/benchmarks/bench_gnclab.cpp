@@ -2,6 +2,8 @@
 // through the C ABI against the same code called directly. Figures, not assertions.
 //   bench_gnclab [--repeat N] [--only TEXT]   (--only: the runs whose label contains TEXT,
 //                                              e.g. under perf record)
+// Besides whole runs it times Sim 3's log rows written again without the simulation: the
+// ceiling of any logged run's real-time factor on this machine.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -55,6 +57,34 @@ RunFigures time_run(const gnc::scenario::Scenario& sc, bool with_log, int repeat
   }
   fs::remove(log_file);
   return {median(walls), ticks};
+}
+
+// A run's log rows kept in memory, to be written again on their own.
+struct RecordedRows final : gnc::run::LogSink {
+  std::vector<gnc::run::Column> columns;
+  std::vector<double> values;  // row-major
+  void begin(const std::vector<gnc::run::Column>& c) override { columns = c; }
+  void row(const double* v) override { values.insert(values.end(), v, v + columns.size()); }
+  void end() override {}
+};
+
+// The CSV log alone: a run's rows formatted and written again, without the simulation. Its time
+// bounds the real-time factor any simulator could reach with the log on.
+double time_log_alone(const gnc::scenario::Scenario& sc, int repeat) {
+  RecordedRows rows;
+  gnc::run::simulate(sc, &rows);
+  const fs::path log_file = fs::temp_directory_path() / "gnclab_bench_log_alone.csv";
+  std::vector<double> walls;
+  for (int i = 0; i < repeat; ++i) {
+    gnc::run::CsvLog log(log_file);
+    const auto start = Clock::now();
+    log.begin(rows.columns);
+    for (std::size_t k = 0; k < rows.values.size(); k += rows.columns.size()) log.row(&rows.values[k]);
+    log.end();
+    walls.push_back(seconds_since(start));
+  }
+  fs::remove(log_file);
+  return median(walls);
 }
 
 // ns per controller step, through the loaded library's descriptor vs the class called directly.
@@ -156,6 +186,13 @@ int main(int argc, char** argv) {
     const RunFigures f = time_run(sc, r.log, repeat);
     if (&r == &runs[0]) demo_wall_s = f.wall_s, demo_ticks = f.ticks;
     fmt::print("{:<52} {:>10.2f} {:>12.0f}\n", r.label, f.wall_s * 1e3, sc.simulation.duration_s / f.wall_s);
+  }
+  if (constexpr std::string_view label = "the CSV log alone: Sim 3's rows written again";
+      label.find(only) != std::string_view::npos) {
+    const gnc::scenario::Scenario sim3 = load("representative/sim3_full_lqr_waypoints.toml", registry);
+    const double log_s = time_log_alone(sim3, repeat);
+    fmt::print("{:<52} {:>10.2f} {:>12.0f}  (the ceiling with the log on)\n", label, log_s * 1e3,
+               sim3.simulation.duration_s / log_s);
   }
 
   if (!only.empty()) return 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "common/error.hpp"
 #include "compare/plan.hpp"
@@ -26,7 +27,8 @@ plugin = "gnclab.pid_cascaded"
 )";
 
 fs::path write(const std::string& name, const std::string& text) {
-  const fs::path folder = fs::temp_directory_path() / "gnclab_compare_plan_test";
+  const fs::path folder =
+      fs::temp_directory_path() / ("gnclab_compare_plan_test_" + std::to_string(::getpid()));
   fs::create_directories(folder);
   std::ofstream(folder / name) << text;
   return folder / name;

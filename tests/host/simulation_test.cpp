@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <unistd.h>
 
 #include "common/error.hpp"
 #include "run/simulation.hpp"
@@ -50,9 +51,15 @@ fs::path scenario_path(const std::string& relative) {
   return fs::path(GNCLAB_SOURCE_DIR) / "scenarios" / relative;
 }
 
+// A file of this test process in the temporary folder: two builds testing at once, or ctest's
+// parallel processes, never share one.
+fs::path scratch_file(const std::string& name) {
+  return fs::temp_directory_path() / ("gnclab_test_" + std::to_string(::getpid()) + "_" + name);
+}
+
 // A scenario written to a temporary file (for cases the shipped scenarios do not cover).
 fs::path write_scenario(const std::string& name, const std::string& text) {
-  const fs::path file = fs::temp_directory_path() / ("gnclab_test_" + name + ".toml");
+  const fs::path file = scratch_file(name + ".toml");
   std::ofstream(file) << text;
   return file;
 }
@@ -210,10 +217,9 @@ TEST_CASE("the demo takes off and flies every waypoint in order") {
 }
 
 TEST_CASE("the same scenario and seed give a bit-identical log") {
-  const fs::path dir = fs::temp_directory_path();
   std::string text[2];
   for (int i = 0; i < 2; ++i) {
-    const fs::path file = dir / ("gnclab_determinism_" + std::to_string(i) + ".csv");
+    const fs::path file = scratch_file("determinism_" + std::to_string(i) + ".csv");
     {
       gnc::run::CsvLog log(file);
       gnc::plugins::Registry registry = registry_with();
@@ -411,7 +417,7 @@ TEST_CASE("reproducibility: one seed gives identical logs, another seed a differ
     gnc::scenario::Scenario sc = gnc::scenario::load_scenario(scenario_path("fidelity/stage3.toml"), registry);
     sc.simulation.seed = seed;
     sc.simulation.duration_s = 10.0;
-    const fs::path file = fs::temp_directory_path() / ("gnclab_seed_" + std::to_string(seed) + ".csv");
+    const fs::path file = scratch_file("seed_" + std::to_string(seed) + ".csv");
     {
       gnc::run::CsvLog log(file);
       REQUIRE(gnc::run::simulate(sc, &log).status == RunStatus::completed);
