@@ -19,7 +19,7 @@ constexpr std::size_t max_number_chars = 32;  // "-1.2345678901234567e-308" fits
 // The log the fatal-signal handler saves; the most recently begun one when several are open.
 std::atomic<const CsvLog*> open_log{nullptr};
 
-constexpr int saved_signals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTERM};
+constexpr int saved_signals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTERM, SIGINT, SIGHUP};
 struct sigaction previous_action[NSIG];
 
 void on_fatal_signal(int signal) {

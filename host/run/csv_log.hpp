@@ -2,8 +2,8 @@
 // round-trip form (std::to_chars), so the same run gives a byte-identical file.
 //
 // Nothing is lost when a plugin crashes the process: while a log is open, a fatal signal
-// (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT) or SIGTERM (compare's timeout) first writes the
-// rows buffered so far, then takes its previous course. POSIX.
+// (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT), SIGTERM (compare's timeout), SIGINT (Ctrl-C) or
+// SIGHUP first writes the rows buffered so far, then takes its previous course. POSIX.
 #pragma once
 
 #include <atomic>
