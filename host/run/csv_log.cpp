@@ -24,18 +24,28 @@ struct sigaction previous_action[NSIG];
 
 void on_fatal_signal(int signal) {
   if (const CsvLog* log = open_log.load()) log->write_pending_on_signal();
-  // The previous disposition (the default: die by this signal, core or not) takes over.
+  // Back to the default disposition, which ends the process by this signal (core or not): the
+  // rows just written are never written again.
   sigaction(signal, &previous_action[signal], nullptr);
   raise(signal);
 }
 
+// Only over the default disposition: an ignored signal (nohup) stays ignored, and a handler
+// someone else installed (a test framework, a sanitizer) keeps its signal.
 void install_handler_once() {
   static const bool installed = [] {
     struct sigaction action {};
     action.sa_handler = &on_fatal_signal;
     sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESETHAND | SA_NODEFER;
-    for (int signal : saved_signals) sigaction(signal, &action, &previous_action[signal]);
+    action.sa_flags = SA_NODEFER;
+    for (int signal : saved_signals) {
+      struct sigaction current {};
+      if (sigaction(signal, nullptr, &current) != 0 || current.sa_handler != SIG_DFL ||
+          (current.sa_flags & SA_SIGINFO))
+        continue;
+      previous_action[signal] = current;
+      sigaction(signal, &action, nullptr);
+    }
     return true;
   }();
   (void)installed;
