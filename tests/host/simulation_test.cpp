@@ -514,7 +514,7 @@ plugin = "gnclab.lqr_full"
 }
 
 namespace {
-// A hover at 1 m under the cascaded PID with drag on, and whatever wind `extra` adds.
+// A 20 s hover at 1 m under the cascaded PID, with the wind, drag or faults `extra` adds.
 std::string hover_in_wind(const std::string& extra) {
   return R"(
 [vehicle]
