@@ -14,6 +14,7 @@ function(gnc_add_test name)
     PROPERTIES ENVIRONMENT "GNCLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};GNCLAB_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endfunction()
 
+add_subdirectory(bench)
 add_subdirectory(sim)
 add_subdirectory(sim_sensors)
 add_subdirectory(estimators)

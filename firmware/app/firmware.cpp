@@ -165,7 +165,7 @@ void Firmware::fly(const link::SensorFrame& frame) {
   const uint32_t started = hal_.instructions();
   const flight::TickResult result = machine_.step(in, out);
   const bool armed = out.mode == flight::Mode::flying || out.mode == flight::Mode::recovery;
-  const flight::EscOutput esc = flight::esc_output(flight::thesis_esc_profile, out.motor_thrust_N,
+  const flight::EscOutput esc = flight::esc_output(image_.esc, out.motor_thrust_N,
                                                    armed && result.fault == flight::Fault::none);
   hal_.write_motors(esc.pulse_us);
   const uint32_t cost = hal_.instructions() - started;

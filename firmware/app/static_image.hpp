@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "core/esc.hpp"
 #include "core/flight_core.hpp"
 #include "core/link/messages.hpp"
 #include "gnclab/plugin_api.h"
@@ -36,6 +37,7 @@ struct StaticImage {
   bool has_recovery_controller;
   gnc_vehicle vehicle;
   flight::FlightConfig flight;
+  flight::EscProfile esc;  // the vehicle's ESC thrust profiles ([vehicle.esc]; gnclab bench fit)
 };
 
 extern const StaticImage static_image;

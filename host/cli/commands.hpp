@@ -32,6 +32,7 @@ int plugins_command(const Args& args);
 int compare_command(const Args& args);
 int report_command(const Args& args);
 int firmware_command(const Args& args);
+int bench_command(const Args& args);
 
 extern const char* const run_help;
 extern const char* const check_help;
@@ -39,5 +40,6 @@ extern const char* const plugins_help;
 extern const char* const compare_help;
 extern const char* const report_help;
 extern const char* const firmware_help;
+extern const char* const bench_help;
 
 }  // namespace gnc::cli

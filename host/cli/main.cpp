@@ -23,6 +23,8 @@ commands:
                           one self-contained HTML report of a run: plots, metrics, scenario
   firmware build|sitl|pil SCENARIO [--board BOARD] [-o DIR]
                           firmware image of a scenario for a board; fly it in the loop
+  bench fit MEASUREMENTS.csv [-o FILE.toml]
+                          thrust bench: per-motor ESC profiles as [vehicle.esc]
 
 Plugins are found in the built-in folder, in every folder of GNC_PLUGIN_PATH (':'-separated)
 and in the folders a scenario names under [plugins] folders.
@@ -45,7 +47,8 @@ int main(int argc, char** argv) {
                               {"plugins", plugins_command, plugins_help},
                               {"compare", compare_command, compare_help},
                               {"report", report_command, report_help},
-                              {"firmware", firmware_command, firmware_help}};
+                              {"firmware", firmware_command, firmware_help},
+                              {"bench", bench_command, bench_help}};
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||
       std::strcmp(argv[1], "help") == 0) {
     std::fputs(main_help, argc < 2 ? stderr : stdout);
@@ -70,7 +73,7 @@ int main(int argc, char** argv) {
       return exit_codes::error;
     }
   }
-  fmt::print(stderr, "gnclab: unknown command '{}'; commands: run, check, plugins, compare, report, firmware (see gnclab --help)\n",
+  fmt::print(stderr, "gnclab: unknown command '{}'; commands: run, check, plugins, compare, report, firmware, bench (see gnclab --help)\n",
              name);
   return exit_codes::usage;
 }

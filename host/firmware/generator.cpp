@@ -115,6 +115,11 @@ std::string vehicle_literal(const gnc_vehicle& v) {
       single(v.idle_thrust_N), single(v.flight_rate_hz));
 }
 
+std::string esc_literal(const flight::EscProfile& e) {
+  return fmt::format("{{{}, {}, {}, {}}}", singles(e.offset_g, 4), singles(e.grams_per_command, 4),
+                     single(e.idle_command), single(e.weakest_max_g));
+}
+
 std::string flight_literal(const flight::FlightConfig& c) {
   const flight::SupervisorConfig& s = c.supervisor;
   return fmt::format(
@@ -174,11 +179,11 @@ GeneratedImage generate_image(const scenario::Scenario& sc) {
       "const StaticPlugin static_plugins[] = {{\n{}}};\n\n"
       "const StaticImage static_image = {{\n"
       "    {},\n    @IMAGE_ID@,\n    static_plugins,\n    {},  // plugins\n    {},  // navigation\n"
-      "    {},  // recovery controller\n    {},\n    {}}};\n\n"
+      "    {},  // recovery controller\n    {},\n    {},\n    {}}};\n\n"
       "}}  // namespace gnc::firmware\n",
       sc.file.string(), declarations, data, table, c_literal(sc.name), selected.size(),
       sc.navigation.size(), sc.recovery_controller.has_value(), vehicle_literal(vehicle),
-      flight_literal(run::flight_config(sc)));
+      flight_literal(run::flight_config(sc)), esc_literal(sc.esc));
   image.image_id = fnv1a(source);
   const std::string id_text = fmt::format("0x{:08x}u", image.image_id);
   source.replace(source.find("@IMAGE_ID@"), 10, id_text);

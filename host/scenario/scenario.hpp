@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/esc.hpp"
 #include "gnclab/plugin_api.h"
 #include "plugins/registry.hpp"
 #include "sim/dynamics.hpp"
@@ -106,6 +107,9 @@ struct Scenario {
   std::string text;               // the file as read, for reports
   std::string name, description;
   sim::Vehicle vehicle;
+  // The ESCs' thrust profiles ([vehicle.esc]): used by the firmware only (the simulator's motors
+  // take thrust directly). Default: the thesis quad's bench fits.
+  flight::EscProfile esc = flight::thesis_esc_profile;
   Simulation simulation;
   Actuators actuators;
   SensorRates sensors;

@@ -419,8 +419,10 @@ Scenario scenario_from_table(const toml::table& table, const fs::path& file, std
   scenario.text = std::move(text);
   scenario.name = top.string("name").value_or(file.stem().string());
   scenario.description = top.string("description").value_or("");
-  scenario.vehicle = read_vehicle(top.required_subtable(
-      "vehicle", "add a [vehicle] table, e.g. with preset = \"thesis-quad\""));
+  const Section vehicle_section = top.required_subtable(
+      "vehicle", "add a [vehicle] table, e.g. with preset = \"thesis-quad\"");
+  scenario.vehicle = read_vehicle(vehicle_section);
+  if (auto esc = vehicle_section.subtable("esc")) scenario.esc = read_esc(*esc);
   scenario.simulation = read_simulation(
       top.required_subtable("simulation", "add a [simulation] table with duration_s"));
   if (auto section = top.subtable("initial")) scenario.initial_state = read_initial(*section);

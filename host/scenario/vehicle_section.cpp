@@ -53,7 +53,7 @@ Eigen::Matrix3d inertia(const Section& section, const toml::node& node) {
 
 const std::vector<std::string> keys = {
     "preset",      "mass_kg",      "inertia_kg_m2", "arm_x_m",      "arm_y_m",
-    "yaw_coeff_m", "gravity_m_s2", "max_thrust_N",  "idle_thrust_N"};
+    "yaw_coeff_m", "gravity_m_s2", "max_thrust_N",  "idle_thrust_N", "esc"};
 
 }  // namespace
 
@@ -96,6 +96,22 @@ sim::Vehicle read_vehicle(const Section& section) {
                                       vehicle.idle_thrust_N, weakest_N));
   }
   return vehicle;
+}
+
+flight::EscProfile read_esc(const Section& section) {
+  section.check_keys({"offset_g", "grams_per_command", "idle_command", "weakest_max_g"}, "unknown key");
+  flight::EscProfile esc = flight::thesis_esc_profile;
+  const auto four = [&](const char* key, Range range, float (&out)[4]) {
+    std::array<double, 4> value;
+    for (int i = 0; i < 4; ++i) value[i] = out[i];
+    value = per_motor(section, key, range, value);
+    for (int i = 0; i < 4; ++i) out[i] = float(value[i]);
+  };
+  four("offset_g", any_number, esc.offset_g);
+  four("grams_per_command", positive, esc.grams_per_command);
+  esc.idle_command = float(section.number("idle_command", Range{0, 1, false}).value_or(esc.idle_command));
+  esc.weakest_max_g = float(section.number("weakest_max_g", positive).value_or(esc.weakest_max_g));
+  return esc;
 }
 
 }  // namespace gnc::scenario

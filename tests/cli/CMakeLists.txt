@@ -48,6 +48,9 @@ cli_error(fault_on_motor_5 1 "fault_motor_5\\.toml:15:9: fault\\[0\\]\\.motor: .
 cli_error(fault_after_the_end 1 "fault_after_end\\.toml:16:11: fault\\[0\\]\\.start_s: .*after the run ends" COMMAND check ${t}/fault_after_end.toml)
 cli_error(gust_without_drag 1 "gust_without_drag\\.toml:15:8: fault\\[0\\]\\.type: a wind gust moves the vehicle only through drag.*drag_coeff_N_s_m"
           COMMAND check ${t}/gust_without_drag.toml)
+cli_error(bench_motor_5 1 "bench_motor_5\\.csv:4: motor 5 is not 1, 2, 3 or 4" COMMAND bench fit ${t}/bench_motor_5.csv)
+cli_error(bench_no_thrust_column 1 "bench_no_thrust\\.csv:1: no 'thrust_g' column" COMMAND bench fit ${t}/bench_no_thrust.csv)
+cli_error(bench_one_command 1 "bench_one_command\\.csv: motor 3: 1 distinct command\\(s\\) up to 60 %: a line needs two" COMMAND bench fit tests/cli/bad/bench_one_command.csv)
 cli_error(wind_without_drag 1 "wind_without_drag\\.toml:8:1: environment\\.wind: wind moves the vehicle only through drag.*drag_coeff_N_s_m > 0"
           COMMAND check ${t}/wind_without_drag.toml)
 cli_error(negative_noise_density 1 "negative_noise_density\\.toml:15:33: sensors\\.imu\\.gyro_noise_density_rad_s_rtHz: expected a number >= 0"

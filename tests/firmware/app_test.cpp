@@ -64,7 +64,7 @@ firmware::StaticImage image_with(const firmware::StaticPlugin* plugins, uint32_t
   config.feedback_truth = false;
   config.calibration_s = 0.05f;  // five ticks
   return {"test image", 0xC0FFEEu, plugins, count, 1, recovery,
-          sim::to_abi(sim::thesis_quad(), 100.0), config};
+          sim::to_abi(sim::thesis_quad(), 100.0), config, flight::thesis_esc_profile};
 }
 
 const firmware::StaticPlugin plugins[] = {
@@ -195,4 +195,27 @@ TEST_CASE("firmware app: an image that does not match its plugins' static builds
   CHECK(!fw.boot());
   REQUIRE(hal.sent<link::Text>().size() == 1);
   CHECK(std::string(hal.sent<link::Text>()[0].text).find("rebuild the image") != std::string::npos);
+}
+
+TEST_CASE("firmware app: the motor pulses follow the image's ESC profile ([vehicle.esc])") {
+  // The same flight with the thesis's profile and with one whose motor 1 makes half the grams
+  // per command: motor 1's pulse rises further above 1000 us for the same thrust.
+  const auto pulse_with = [](const flight::EscProfile& esc) {
+    firmware::StaticImage image = image_with(plugins, 4, true);
+    image.esc = esc;
+    FakeHal hal;
+    firmware::Firmware fw(hal, image);
+    REQUIRE(fw.boot());
+    deliver(fw, link::Start{});
+    for (uint32_t tick = 0; tick < 10; ++tick) deliver(fw, sensors_at(tick));
+    const link::MotorFrame last = hal.sent<link::MotorFrame>().back();
+    return std::pair{last.pulse_us[0], last.motor_thrust_N[0]};
+  };
+  flight::EscProfile weak_m1 = flight::thesis_esc_profile;
+  weak_m1.grams_per_command[0] /= 2;
+  const auto [thesis_us, thesis_N] = pulse_with(flight::thesis_esc_profile);
+  const auto [weak_us, weak_N] = pulse_with(weak_m1);
+  CHECK(weak_N == thesis_N);
+  // command = (grams + a) / b: halving b doubles motor 1's command above idle's 1000 us base.
+  CHECK(weak_us - 1000.0f == doctest::Approx(2 * (thesis_us - 1000.0f)).epsilon(0.02));
 }

@@ -2,7 +2,10 @@
 // a stable image id, and a clear error for a plugin without a static build.
 #include <doctest/doctest.h>
 #include <fmt/format.h>
+#include <filesystem>
+#include <fstream>
 #include <string>
+#include <unistd.h>
 
 #include "common/error.hpp"
 #include "firmware/generator.hpp"
@@ -64,6 +67,37 @@ TEST_CASE("firmware registry: parameters and vehicle and flight settings are bak
   CHECK(src.find(".rate_hz = 0x1.dcp+6f") != std::string::npos);
   CHECK(src.find(".stop_at_s = -0x1p+0f") != std::string::npos);
   CHECK(src.find("alignas(") != std::string::npos);
+  // Without [vehicle.esc]: the thesis's ESC profiles (398.55 g per command on motor 1).
+  CHECK(src.find(fmt::format("{{{{{:a}f, ", 0.4455f)) != std::string::npos);
+  CHECK(src.find(fmt::format("{:a}f", 398.55f)) != std::string::npos);
+}
+
+TEST_CASE("firmware registry: a scenario's [vehicle.esc] (gnclab bench fit) is baked into the image") {
+  plugins::Registry registry = builtin_registry();
+  const std::string text = R"([vehicle]
+preset = "thesis-quad"
+[vehicle.esc]
+offset_g = [1.0, 2.0, 3.0, 4.0]
+grams_per_command = [401.0, 402.0, 403.0, 404.0]
+idle_command = 0.12
+weakest_max_g = 241.5
+[simulation]
+duration_s = 5.0
+[guidance]
+plugin = "gnclab.go_to_point"
+[controller]
+plugin = "gnclab.pid_cascaded"
+)";
+  const auto file = std::filesystem::temp_directory_path() / fmt::format("gnclab_esc_{}.toml", ::getpid());
+  std::ofstream(file) << text;
+  const scenario::Scenario sc = scenario::load_scenario(file, registry);
+  std::filesystem::remove(file);
+  CHECK(sc.esc.grams_per_command[3] == 404.0f);
+  const std::string& src = firmware::generate_image(sc).registry_source;
+  const std::string expected = fmt::format(
+      "{{{{{:a}f, {:a}f, {:a}f, {:a}f}}, {{{:a}f, {:a}f, {:a}f, {:a}f}}, {:a}f, {:a}f}}", 1.0f, 2.0f,
+      3.0f, 4.0f, 401.0f, 402.0f, 403.0f, 404.0f, 0.12f, 241.5f);
+  CHECK(src.find(expected) != std::string::npos);
 }
 
 TEST_CASE("firmware registry: the image id is the same for the same scenario and changes with it") {

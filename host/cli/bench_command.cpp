@@ -1,0 +1,148 @@
+// gnclab bench fit MEASUREMENTS.csv: the thrust bench's per-motor ESC profiles, as the
+// [vehicle.esc] table a scenario (and so its firmware image) takes.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <string_view>
+
+#include "bench/thrust_fit.hpp"
+#include "cli/commands.hpp"
+#include "common/error.hpp"
+
+namespace gnc::cli {
+
+namespace fs = std::filesystem;
+
+const char* const bench_help = R"(usage: gnclab bench fit MEASUREMENTS.csv [--linear-up-to PCT] [--idle PCT] [-o FILE.toml]
+
+The thrust bench (thesis procedure: each motor stepped 0 -> 100 % in 5 % increments, 4-5
+repetitions). MEASUREMENTS.csv has a header and the columns motor (1-4), command_pct (0-100)
+and thrust_g (any order; other columns are ignored), one row per reading. Fits each motor's
+thrust profile, grams = grams_per_command * command - offset_g, on 0 .. PCT % (default 60),
+prints each fit's residual and writes the [vehicle.esc] table for a scenario (default: to
+stdout): the four profiles, idle_command (--idle, default 15 %) and weakest_max_g, the weakest
+motor's thrust at PCT %, above which no request goes. `gnclab firmware build` bakes it in.
+)";
+
+namespace {
+
+double number(std::string_view text, const std::string& where, const std::string& column) {
+  double v = 0;
+  while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\r')) text.remove_suffix(1);
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(v))
+    throw Error(fmt::format("{}: {} '{}' is not a number", where, column, text));
+  return v;
+}
+
+std::vector<bench::Sample> read_measurements(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(fmt::format("cannot read '{}'; check the path", file.string()));
+  std::string line;
+  std::vector<std::string> header;
+  if (std::getline(in, line)) {
+    for (std::size_t begin = 0;;) {
+      const std::size_t end = line.find(',', begin);
+      std::string name = line.substr(begin, end - begin);
+      while (!name.empty() && (name.back() == '\r' || name.back() == ' ')) name.pop_back();
+      while (!name.empty() && name.front() == ' ') name.erase(0, 1);
+      header.push_back(name);
+      if (end == std::string::npos) break;
+      begin = end + 1;
+    }
+  }
+  int columns[3];
+  const char* const wanted[3] = {"motor", "command_pct", "thrust_g"};
+  for (int k = 0; k < 3; ++k) {
+    const auto it = std::find(header.begin(), header.end(), wanted[k]);
+    if (it == header.end())
+      throw Error(fmt::format("{}:1: no '{}' column in the header; give the columns motor, "
+                              "command_pct, thrust_g",
+                              file.string(), wanted[k]));
+    columns[k] = int(it - header.begin());
+  }
+  std::vector<bench::Sample> samples;
+  for (int line_number = 2; std::getline(in, line); ++line_number) {
+    if (line.empty() || line == "\r") continue;
+    std::vector<std::string_view> fields;
+    for (std::size_t begin = 0;;) {
+      const std::size_t end = line.find(',', begin);
+      fields.push_back(std::string_view(line).substr(begin, end == std::string::npos ? std::string::npos : end - begin));
+      if (end == std::string::npos) break;
+      begin = end + 1;
+    }
+    const std::string where = fmt::format("{}:{}", file.string(), line_number);
+    if (fields.size() != header.size())
+      throw Error(fmt::format("{}: {} values, the header has {} columns", where, fields.size(), header.size()));
+    const double motor = number(fields[std::size_t(columns[0])], where, "motor");
+    const double pct = number(fields[std::size_t(columns[1])], where, "command_pct");
+    const double grams = number(fields[std::size_t(columns[2])], where, "thrust_g");
+    if (motor != 1 && motor != 2 && motor != 3 && motor != 4)
+      throw Error(fmt::format("{}: motor {} is not 1, 2, 3 or 4", where, motor));
+    if (pct < 0 || pct > 100)
+      throw Error(fmt::format("{}: command_pct {} is outside 0-100", where, pct));
+    samples.push_back({int(motor), pct / 100, grams});
+  }
+  return samples;
+}
+
+double percent_option(const Args& args, std::size_t& i, double low, double high) {
+  if (i + 1 >= args.size()) throw UsageError{fmt::format("{} needs a percentage", args[i])};
+  const std::string& text = args[++i];
+  double v = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (error != std::errc() || end != text.data() + text.size() || !(v > low && v <= high))
+    throw UsageError{fmt::format("{} needs a percentage in ({:g}, {:g}], got '{}'", args[i - 1], low, high, text)};
+  return v / 100;
+}
+
+}  // namespace
+
+int bench_command(const Args& args) {
+  if (args.empty() || args[0] != "fit")
+    throw UsageError{args.empty() ? "missing the sub-command: fit" : fmt::format("unknown sub-command '{}'; the one there is: fit", args[0])};
+  fs::path measurements, output;
+  double linear_top = 0.6, idle = 0.15;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "-o" || args[i] == "--output") {
+      if (i + 1 >= args.size()) throw UsageError{fmt::format("{} needs a file name", args[i])};
+      output = args[++i];
+    } else if (args[i] == "--linear-up-to") {
+      linear_top = percent_option(args, i, 0, 100);
+    } else if (args[i] == "--idle") {
+      idle = percent_option(args, i, 0, 100);
+    } else if (args[i].starts_with("-")) {
+      throw UsageError{fmt::format("unknown option '{}'", args[i])};
+    } else if (measurements.empty()) {
+      measurements = args[i];
+    } else {
+      throw UsageError{fmt::format("one MEASUREMENTS.csv expected, got a second: '{}'", args[i])};
+    }
+  }
+  if (measurements.empty()) throw UsageError{"missing MEASUREMENTS.csv"};
+  bench::ThrustFit fit;
+  try {
+    fit = bench::fit_thrust_profiles(read_measurements(measurements), linear_top, idle);
+  } catch (const Error& e) {
+    if (std::string_view(e.what()).starts_with("motor "))
+      throw Error(fmt::format("{}: {}", measurements.string(), e.what()));
+    throw;
+  }
+  const std::string toml = bench::esc_toml(fit, measurements.string());
+  if (output.empty()) {
+    fmt::print("{}", toml);
+    return exit_codes::ok;
+  }
+  std::ofstream out(output, std::ios::binary);
+  out << toml;
+  out.close();
+  if (!out) throw Error(fmt::format("cannot write '{}'; check the folder", output.string()));
+  fmt::print("{}wrote {}\n", toml, output.string());
+  return exit_codes::ok;
+}
+
+}  // namespace gnc::cli
