@@ -19,6 +19,19 @@ constexpr std::size_t max_number_chars = 32;  // "-1.2345678901234567e-308" fits
 // The log the fatal-signal handler saves; the most recently begun one when several are open.
 std::atomic<const CsvLog*> open_log{nullptr};
 
+// All of `size` bytes to fd, through partial writes and EINTR; write(2) alone, so the signal
+// handler may use it too. False on an error (errno tells which).
+bool write_fully(int fd, const char* data, std::size_t size) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    data += n;
+    size -= std::size_t(n);
+  }
+  return true;
+}
+
 constexpr int saved_signals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTERM, SIGINT, SIGHUP};
 struct sigaction previous_action[NSIG];
 
@@ -66,28 +79,13 @@ CsvLog::~CsvLog() {
 }
 
 void CsvLog::write_all(const char* data, std::size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd_, data, size);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0)
-      throw Error(fmt::format("writing the log '{}' failed: {}", path_.string(),
-                              n < 0 ? std::strerror(errno) : "nothing written"));
-    data += n;
-    size -= std::size_t(n);
-  }
+  if (!write_fully(fd_, data, size))
+    throw Error(fmt::format("writing the log '{}' failed: {}", path_.string(), std::strerror(errno)));
 }
 
 void CsvLog::write_pending_on_signal() const {
   if (writing_ || fd_ < 0) return;  // interrupted mid-write: what is written stays
-  const char* data = buffer_.data();
-  std::size_t size = used_;
-  while (size > 0) {
-    const ssize_t n = ::write(fd_, data, size);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return;
-    data += n;
-    size -= std::size_t(n);
-  }
+  write_fully(fd_, buffer_.data(), used_);
 }
 
 void CsvLog::begin(const std::vector<Column>& columns) {
