@@ -6,11 +6,11 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
-#include <string_view>
 
 #include "bench/thrust_fit.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
+#include "report/csv_reader.hpp"
 
 namespace gnc::cli {
 
@@ -29,33 +29,11 @@ motor's thrust at PCT %, above which no request goes. `gnclab firmware build` ba
 
 namespace {
 
-double number(std::string_view text, const std::string& where, const std::string& column) {
-  double v = 0;
-  while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
-  while (!text.empty() && (text.back() == ' ' || text.back() == '\r')) text.remove_suffix(1);
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(v))
-    throw Error(fmt::format("{}: {} '{}' is not a number", where, column, text));
-  return v;
-}
-
+// The readings, through the project's CSV reader (file:line errors for a malformed row).
 std::vector<bench::Sample> read_measurements(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(fmt::format("cannot read '{}'; check the path", file.string()));
-  std::string line;
-  std::vector<std::string> header;
-  if (std::getline(in, line)) {
-    for (std::size_t begin = 0;;) {
-      const std::size_t end = line.find(',', begin);
-      std::string name = line.substr(begin, end - begin);
-      while (!name.empty() && (name.back() == '\r' || name.back() == ' ')) name.pop_back();
-      while (!name.empty() && name.front() == ' ') name.erase(0, 1);
-      header.push_back(name);
-      if (end == std::string::npos) break;
-      begin = end + 1;
-    }
-  }
-  int columns[3];
+  report::CsvReader csv(file);
+  const std::vector<std::string>& header = csv.columns();
+  std::size_t columns[3];
   const char* const wanted[3] = {"motor", "command_pct", "thrust_g"};
   for (int k = 0; k < 3; ++k) {
     const auto it = std::find(header.begin(), header.end(), wanted[k]);
@@ -63,28 +41,18 @@ std::vector<bench::Sample> read_measurements(const fs::path& file) {
       throw Error(fmt::format("{}:1: no '{}' column in the header; give the columns motor, "
                               "command_pct, thrust_g",
                               file.string(), wanted[k]));
-    columns[k] = int(it - header.begin());
+    columns[k] = std::size_t(it - header.begin());
   }
   std::vector<bench::Sample> samples;
-  for (int line_number = 2; std::getline(in, line); ++line_number) {
-    if (line.empty() || line == "\r") continue;
-    std::vector<std::string_view> fields;
-    for (std::size_t begin = 0;;) {
-      const std::size_t end = line.find(',', begin);
-      fields.push_back(std::string_view(line).substr(begin, end == std::string::npos ? std::string::npos : end - begin));
-      if (end == std::string::npos) break;
-      begin = end + 1;
-    }
-    const std::string where = fmt::format("{}:{}", file.string(), line_number);
-    if (fields.size() != header.size())
-      throw Error(fmt::format("{}: {} values, the header has {} columns", where, fields.size(), header.size()));
-    const double motor = number(fields[std::size_t(columns[0])], where, "motor");
-    const double pct = number(fields[std::size_t(columns[1])], where, "command_pct");
-    const double grams = number(fields[std::size_t(columns[2])], where, "thrust_g");
+  std::vector<double> row;
+  while (csv.next(row)) {
+    const std::string where = fmt::format("{}:{}", file.string(), csv.line_number());
+    const double motor = row[columns[0]], pct = row[columns[1]], grams = row[columns[2]];
     if (motor != 1 && motor != 2 && motor != 3 && motor != 4)
       throw Error(fmt::format("{}: motor {} is not 1, 2, 3 or 4", where, motor));
-    if (pct < 0 || pct > 100)
+    if (!(pct >= 0 && pct <= 100))
       throw Error(fmt::format("{}: command_pct {} is outside 0-100", where, pct));
+    if (!std::isfinite(grams)) throw Error(fmt::format("{}: thrust_g {} is not a number", where, grams));
     samples.push_back({int(motor), pct / 100, grams});
   }
   return samples;

@@ -2,7 +2,9 @@
 // gnc::Error for anything the user can fix.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "plugins/registry.hpp"
@@ -22,6 +24,9 @@ using Args = std::vector<std::string>;
 struct UsageError {
   std::string message;
 };
+
+// A whole number >= 0 given to `option`; UsageError otherwise.
+uint64_t parse_count(std::string_view option, std::string_view text);
 
 // The registry over the default folders (built-in, GNC_PLUGIN_PATH).
 plugins::Registry default_registry();

@@ -41,6 +41,14 @@ Exit code 0 when every run completed, 3 when some did not (a crash, plugin failu
 killed or hanging process), 1 for bad input, 2 for a bad command line.
 )";
 
+uint64_t parse_count(std::string_view option, std::string_view text) {
+  uint64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc{} || end != text.data() + text.size() || text.empty())
+    throw UsageError{fmt::format("{} expects a non-negative integer, got '{}'", option, text)};
+  return value;
+}
+
 namespace {
 
 struct CompareArgs {
@@ -50,14 +58,6 @@ struct CompareArgs {
   std::optional<std::vector<uint64_t>> seeds;
   double timeout_s = 120;
 };
-
-uint64_t parse_count(std::string_view option, std::string_view text) {
-  uint64_t value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size() || text.empty())
-    throw UsageError{fmt::format("{} expects a non-negative integer, got '{}'", option, text)};
-  return value;
-}
 
 CompareArgs parse_compare_args(const Args& args) {
   CompareArgs a;

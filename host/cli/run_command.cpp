@@ -3,7 +3,6 @@
 #include <fmt/std.h>
 #include <complex>
 #include <algorithm>
-#include <charconv>
 #include <fstream>
 #include <optional>
 
@@ -80,12 +79,8 @@ RunArgs parse_run_args(const Args& args, bool allow_run_options) {
       if (!has_value) throw UsageError{"--variant needs a variant name"};
       r.variant = args[++i];
     } else if (allow_run_options && args[i] == "--seed") {
-      const std::string& text = has_value ? args[i + 1] : std::string();
-      uint64_t seed = 0;
-      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
-      if (!has_value || error != std::errc() || end != text.data() + text.size())
-        throw UsageError{fmt::format("--seed needs a whole number >= 0, got '{}'", text)};
-      r.seed = seed;
+      if (!has_value) throw UsageError{"--seed needs a seed"};
+      r.seed = parse_count("--seed", args[i + 1]);
       ++i;
     } else if (args[i].starts_with("-")) {
       throw UsageError{fmt::format("unknown option '{}'", args[i])};

@@ -1,4 +1,5 @@
-// Streaming reader of gnclab run's log.csv: a header of column names, then rows of numbers.
+// Streaming reader of a numeric CSV (gnclab run's log.csv, thrust-bench readings): a header of
+// column names, then rows of numbers.
 // Holds one line at a time, so a log of any length reads in constant memory.
 #pragma once
 
@@ -21,6 +22,7 @@ class CsvReader {
   // Throws gnc::Error "<file>:<line>: ..." for a malformed row, except that a last line
   // without its newline that does not parse (a run killed mid-write) counts as the end.
   bool next(std::vector<double>& values);
+  std::size_t line_number() const { return line_number_; }  // of the row next() last read
 
  private:
   bool parse(std::vector<double>& values, bool throw_on_error) const;
