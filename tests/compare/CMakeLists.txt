@@ -17,7 +17,7 @@ foreach(case identical_seeds_give_identical_metrics metrics_independent_of_jobs_
   add_test(NAME compare.${case} COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py" ${case}
            WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
   set_tests_properties(compare.${case} PROPERTIES ENVIRONMENT
-    "GNC_PLUGIN_PATH=${fixtures};GNCLAB=$<TARGET_FILE:gnclab>;OUT=${CMAKE_CURRENT_BINARY_DIR}/out/${case}")
+    "GNC_PLUGIN_PATH=${fixtures}:${CMAKE_BINARY_DIR}/tests/host/fixtures/faulty;GNCLAB=$<TARGET_FILE:gnclab>;OUT=${CMAKE_CURRENT_BINARY_DIR}/out/${case}")
 endforeach()
 
 # Bad input: one clear line on stderr and the exit code.

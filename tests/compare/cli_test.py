@@ -99,7 +99,7 @@ def isolates_segfault_hang_and_nan():
             fail(f"the segfault's message does not name the signal: {message}")
         if v == "hang" and "no result after 3 s" not in message:
             fail(f"the hang's message does not say it timed out: {message}")
-        if v == "nan" and ("test.nan_at_1s" not in message or "NaN" not in message):
+        if v == "nan" and ("test.nan_after_1s" not in message or "NaN" not in message):
             fail(f"the NaN's message does not name the plugin: {message}")
         if v == "good" and (message or x["end_time_s"] != "2" or not x["position_rms_error_m"]):
             fail(f"a good run is incomplete: {x}")
