@@ -35,33 +35,40 @@ bool write_fully(int fd, const char* data, std::size_t size) {
 constexpr int saved_signals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTERM, SIGINT, SIGHUP};
 struct sigaction previous_action[NSIG];
 
+bool handler_installed[NSIG];
+
+// The other saved signals are blocked while this runs. It puts every one of them back to the
+// default, then raises this one again: once the handler returns, the process ends by it (core
+// or not), and a second signal that came meanwhile (compare's SIGTERM after the terminal's
+// SIGINT) ends it too instead of writing the rows a second time.
 void on_fatal_signal(int signal) {
   if (const CsvLog* log = open_log.load()) log->write_pending_on_signal();
-  // Back to the default disposition, which ends the process by this signal (core or not): the
-  // rows just written are never written again.
-  sigaction(signal, &previous_action[signal], nullptr);
+  for (int s : saved_signals)
+    if (handler_installed[s]) sigaction(s, &previous_action[s], nullptr);
   raise(signal);
 }
 
 // Only over the default disposition: an ignored signal (nohup) stays ignored, and a handler
 // someone else installed (a test framework, a sanitizer) keeps its signal.
 void install_handler_once() {
-  static const bool installed = [] {
+  static const bool once = [] {
     struct sigaction action {};
     action.sa_handler = &on_fatal_signal;
     sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_NODEFER;
+    for (int signal : saved_signals) sigaddset(&action.sa_mask, signal);
+    action.sa_flags = 0;
     for (int signal : saved_signals) {
       struct sigaction current {};
       if (sigaction(signal, nullptr, &current) != 0 || current.sa_handler != SIG_DFL ||
           (current.sa_flags & SA_SIGINFO))
         continue;
       previous_action[signal] = current;
+      handler_installed[signal] = true;
       sigaction(signal, &action, nullptr);
     }
     return true;
   }();
-  (void)installed;
+  (void)once;
 }
 }  // namespace
 
