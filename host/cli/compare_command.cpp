@@ -10,6 +10,7 @@
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
+#include "compare/interrupt.hpp"
 #include "compare/plan.hpp"
 #include "compare/runs.hpp"
 #include "compare/summary.hpp"
@@ -37,8 +38,12 @@ per run), summary.csv, summary.json and summary.md (schemas: host/compare/README
 report.html (every variant's plots overlaid, Monte Carlo as mean and min-max band), and prints
 per variant the mean, standard deviation and worst case of every metric over its completed
 runs, the best of the variants marked '*', and the runs that did not complete, with the cause.
+Ctrl-C (or SIGTERM) stops the runs under way (their logs keep what they flew), starts no more,
+and writes all of the above for the runs so far (the others' outcome: interrupted); a second
+Ctrl-C ends at once.
 Exit code 0 when every run completed, 3 when some did not (a crash, plugin failure, NaN, a
-killed or hanging process), 1 for bad input, 2 for a bad command line.
+killed or hanging process), 1 for bad input, 2 for a bad command line, 128 + the signal when
+interrupted (130 for Ctrl-C).
 )";
 
 uint64_t parse_count(std::string_view option, std::string_view text) {
@@ -166,8 +171,13 @@ int compare_command(const Args& args) {
   fmt::print(stderr, "compare: {} variants x {} seeds = {} runs, {} at a time, into {}\n",
              plan.variants.size(), plan.monte_carlo.seeds.size(), total, a.jobs, a.output.string());
   compare::Progress progress(total, stderr);
-  const std::vector<compare::RunOutcome> runs =
-      compare::run_plan(plan, a.output, {a.jobs, a.timeout_s}, &progress);
+  const compare::InterruptRequests interrupt;
+  const std::vector<compare::RunOutcome> runs = compare::run_plan(
+      plan, a.output, {a.jobs, a.timeout_s, [&] { return interrupt.signal() != 0; }}, &progress);
+  if (const int signal = interrupt.signal())
+    fmt::print(stderr, "compare: interrupted by {}: the runs under way were stopped, the rest not "
+                       "started; the summaries cover the runs that completed\n",
+               compare::signal_description(signal));
 
   std::vector<std::string> names;
   for (const compare::Variant& v : plan.variants) names.push_back(v.name);
@@ -181,6 +191,7 @@ int compare_command(const Args& args) {
   report::write_report(report_input(plan, summary, runs), a.output / "report.html");
   fmt::print("wrote {} (report.html, summary.md, summary.csv, summary.json, runs.csv)\n",
              a.output.string());
+  if (const int signal = interrupt.signal()) return 128 + signal;  // as the shell reports it
   return failures.empty() ? exit_codes::ok : exit_codes::run_stopped;
 }
 

@@ -110,7 +110,7 @@ double seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 
 // The child's end, once it has closed its pipe (or been killed): blocks only briefly, because
 // a child closes its pipe just before _exit.
-ChildExit reap(Child& c, bool timed_out) {
+ChildExit reap(Child& c, ChildExit::How ended_as) {
   int status = 0;
   while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
   }
@@ -119,8 +119,9 @@ ChildExit reap(Child& c, bool timed_out) {
   ChildExit e;
   e.wall_s = seconds(Clock::now() - c.start);
   e.output = std::move(c.output);
-  if (timed_out) {
-    e.how = ChildExit::How::timed_out;
+  const bool gave_result = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (ended_as != ChildExit::How::exited && !gave_result) {
+    e.how = ended_as;  // timed out, or stopped on request (its output may still be whole)
   } else if (WIFSIGNALED(status)) {
     e.how = ChildExit::How::signalled;
     e.code = WTERMSIG(status);
@@ -136,10 +137,9 @@ bool has_exited(pid_t pid) {
   return ::waitid(P_PID, id_t(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid;
 }
 
-// A run past its timeout: SIGTERM first, so that its log writes the rows it holds (csv_log.hpp),
-// then SIGKILL if it has not gone within a second.
-void stop(const Child& c) {
-  ::kill(c.pid, SIGTERM);
+// A child asked to stop (SIGTERM, so that its log writes the rows it holds, csv_log.hpp):
+// SIGKILL if it has not gone within a second.
+void await_or_kill(const Child& c) {
   const auto deadline = Clock::now() + std::chrono::seconds(1);
   while (!has_exited(c.pid) && Clock::now() < deadline) {
     if (c.pidfd >= 0) {
@@ -154,18 +154,23 @@ void stop(const Child& c) {
 
 }  // namespace
 
-void run_isolated(std::size_t count, const std::function<std::string(std::size_t)>& task,
-                  const Isolation& limits,
-                  const std::function<void(std::size_t, ChildExit&&)>& finished,
-                  const std::function<void()>& idle) {
+std::size_t run_isolated(std::size_t count, const std::function<std::string(std::size_t)>& task,
+                         const Isolation& limits,
+                         const std::function<void(std::size_t, ChildExit&&)>& finished,
+                         const std::function<void()>& idle) {
   const auto timeout = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(limits.timeout_s));
   const std::size_t jobs = std::max(1u, limits.jobs);
   std::vector<Child> running;
   std::vector<pollfd> fds;
   std::size_t next = 0;
-  while (next < count || !running.empty()) {
-    while (next < count && running.size() < jobs) {
+  bool stopping = false;
+  while ((next < count && !stopping) || !running.empty()) {
+    if (!stopping && limits.stop_requested && limits.stop_requested()) {
+      stopping = true;
+      for (const Child& c : running) ::kill(c.pid, SIGTERM);  // its log keeps what it flew
+    }
+    while (!stopping && next < count && running.size() < jobs) {
       try {
         running.push_back(start_child(next, task));
         ++next;
@@ -199,18 +204,23 @@ void run_isolated(std::size_t count, const std::function<std::string(std::size_t
       const bool exited = (c.fd < 0 || c.pidfd >= 0) && has_exited(c.pid);
       if (exited) drain(c, true);
       const bool timed_out = !exited && Clock::now() - c.start >= timeout;
-      if (!exited && !timed_out) {
+      if (!exited && !timed_out && !stopping) {
         ++i;
         continue;
       }
-      if (timed_out) stop(c);
+      if (timed_out) ::kill(c.pid, SIGTERM);  // (a stopping child has had its SIGTERM above)
+      if (!exited) await_or_kill(c);
+      const auto ended_as = timed_out ? ChildExit::How::timed_out
+                            : stopping ? ChildExit::How::stopped
+                                       : ChildExit::How::exited;
       const std::size_t index = c.index;
-      ChildExit e = reap(c, timed_out);
+      ChildExit e = reap(c, ended_as);
       running.erase(running.begin() + std::ptrdiff_t(i));
       finished(index, std::move(e));
     }
     if (idle) idle();
   }
+  return next;
 }
 
 std::string signal_description(int signal) {

@@ -106,6 +106,16 @@ std::string fly(const Plan& plan, RunOutcome run) {
 
 // In the parent: what a child's exit says about its run.
 void classify(RunOutcome& run, ChildExit&& exit, const Isolation& limits) {
+  if (exit.how == ChildExit::How::stopped) {
+    if (decode_result(exit.output)) {
+      exit.how = ChildExit::How::exited;  // it had finished and sent its whole result
+      exit.code = 0;
+    } else {
+      run.outcome = Outcome::interrupted;
+      run.message = "stopped when the compare was interrupted; its log holds what it flew";
+      return;
+    }
+  }
   switch (exit.how) {
     case ChildExit::How::timed_out:
       run.outcome = Outcome::timed_out;
@@ -117,6 +127,7 @@ void classify(RunOutcome& run, ChildExit&& exit, const Isolation& limits) {
       run.outcome = Outcome::signalled;
       run.message = fmt::format("the run's process was killed by {}", signal_description(exit.code));
       return;
+    case ChildExit::How::stopped:
     case ChildExit::How::exited: break;
   }
   run.outcome = Outcome::error;
@@ -153,6 +164,7 @@ const char* outcome_name(Outcome outcome) {
     case Outcome::error: return "error";
     case Outcome::signalled: return "signal";
     case Outcome::timed_out: return "timeout";
+    case Outcome::interrupted: return "interrupted";
   }
   return "?";
 }
@@ -218,7 +230,7 @@ std::vector<RunOutcome> run_plan(const Plan& plan, const fs::path& output, const
       r.folder = output / plan.variants[v].folder / fmt::format("seed_{}", seed);
       runs.push_back(std::move(r));
     }
-  run_isolated(
+  const std::size_t started = run_isolated(
       runs.size(), [&](std::size_t i) { return fly(plan, runs[i]); }, limits,
       [&](std::size_t i, ChildExit&& exit) {
         RunOutcome& r = runs[i];
@@ -239,6 +251,10 @@ std::vector<RunOutcome> run_plan(const Plan& plan, const fs::path& output, const
       [&] {
         if (progress) progress->refresh();
       });
+  for (std::size_t i = started; i < runs.size(); ++i) {
+    runs[i].outcome = Outcome::interrupted;
+    runs[i].message = "not flown: the compare was interrupted";
+  }
   if (progress) progress->finish();
   return runs;
 }

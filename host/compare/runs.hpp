@@ -15,9 +15,10 @@
 namespace gnc::compare {
 
 // How a run ended. The first four are the simulator's own statuses (run::RunStatus); the rest
-// are what the parent saw of a child that gave no result.
-enum class Outcome { completed, crashed, plugin_failed, non_finite, error, signalled, timed_out };
-const char* outcome_name(Outcome outcome);  // "completed", ..., "signal", "timeout"
+// are what the parent saw of a child that gave no result; `interrupted`: stopped, or never
+// started, because the compare was interrupted (Ctrl-C, SIGTERM).
+enum class Outcome { completed, crashed, plugin_failed, non_finite, error, signalled, timed_out, interrupted };
+const char* outcome_name(Outcome outcome);  // "completed", ..., "signal", "timeout", "interrupted"
 
 struct RunOutcome {
   std::size_t variant = 0;  // index into Plan::variants
@@ -34,7 +35,8 @@ struct RunOutcome {
 // (in the plan's orders), whatever the jobs or completion order. Each child writes
 // <output>/<variant folder>/seed_<seed>/ (log.csv unless [output] log = false, metrics.json);
 // for a child that gave no result the parent writes a metrics.json with the cause.
-// `progress` may be null.
+// When limits.stop_requested turns true, the runs under way are stopped and the rest are not
+// started: all of them `interrupted`. `progress` may be null.
 std::vector<RunOutcome> run_plan(const Plan& plan, const std::filesystem::path& output,
                                  const Isolation& limits, Progress* progress);
 

@@ -99,10 +99,11 @@ std::string column_name(const FigureInfo& f) {
 std::vector<std::string> count_cells(const Counts& c) {
   return {fmt::format("{}", c.runs),    fmt::format("{}", c.completed),
           fmt::format("{}", c.crashed), fmt::format("{}", c.failed),
-          fmt::format("{}", c.signalled), fmt::format("{}", c.timed_out)};
+          fmt::format("{}", c.signalled), fmt::format("{}", c.timed_out),
+          fmt::format("{}", c.interrupted)};
 }
 const std::vector<std::string> count_header = {"runs", "completed", "crashed", "failed", "signal",
-                                               "timeout"};
+                                               "timeout", "interrupted"};
 
 std::vector<std::size_t> column_widths(const std::vector<std::vector<std::string>>& rows) {
   std::vector<std::size_t> width;
@@ -178,6 +179,7 @@ Summary summarize(const std::vector<std::string>& variant_names, const std::vect
         case Outcome::error: ++s.counts.failed; break;
         case Outcome::signalled: ++s.counts.signalled; break;
         case Outcome::timed_out: ++s.counts.timed_out; break;
+        case Outcome::interrupted: ++s.counts.interrupted; break;
       }
     }
     for (const FigureInfo& f : summary.figures) {
@@ -298,11 +300,11 @@ std::string format_summary_json(const Summary& summary, const Plan& plan,
     const Counts& c = v.counts;
     variants.push_back(fmt::format(
         "{{\"name\": {}, \"folder\": {}, \"scenario\": {}, \"runs\": {}, \"completed\": {}, "
-        "\"crashed\": {}, \"failed\": {}, \"signalled\": {}, \"timed_out\": {},\n     "
-        "\"figures\": {{\n      {}}}}}",
+        "\"crashed\": {}, \"failed\": {}, \"signalled\": {}, \"timed_out\": {}, "
+        "\"interrupted\": {},\n     \"figures\": {{\n      {}}}}}",
         json::quote(v.name), json::quote(plan.variants[i].folder),
         json::quote(plan.variants[i].scenario.file.string()), c.runs, c.completed, c.crashed,
-        c.failed, c.signalled, c.timed_out, fmt::join(stats, ",\n      ")));
+        c.failed, c.signalled, c.timed_out, c.interrupted, fmt::join(stats, ",\n      ")));
   }
   for (const RunOutcome& r : runs)
     run_items.push_back(fmt::format(

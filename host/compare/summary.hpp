@@ -34,7 +34,8 @@ struct FigureInfo {
 Better figure_better(const std::string& name);
 
 struct Counts {
-  std::size_t runs = 0, completed = 0, crashed = 0, failed = 0, signalled = 0, timed_out = 0;
+  std::size_t runs = 0, completed = 0, crashed = 0, failed = 0, signalled = 0, timed_out = 0,
+              interrupted = 0;
 };
 
 struct VariantSummary {

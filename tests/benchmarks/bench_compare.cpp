@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
       fs::remove_all(out);  // each pass writes its own logs, from an empty folder
       const auto start = Clock::now();
       const double cpu_start_s = children_cpu_s();
-      const auto outcomes = gnc::compare::run_plan(round, out, {jobs, 120}, nullptr);
+      const auto outcomes = gnc::compare::run_plan(round, out, {jobs, 120, {}}, nullptr);
       wall_s[jobs] += seconds_since(start);
       cpu_s[jobs] += children_cpu_s() - cpu_start_s;
       for (const auto& o : outcomes) completed[jobs] += o.outcome == gnc::compare::Outcome::completed;

@@ -1,4 +1,5 @@
 // Child-process isolation: whatever a task does, the parent gets a result for it.
+#include <chrono>
 #include <doctest/doctest.h>
 #include <csignal>
 #include <cstdlib>
@@ -13,16 +14,18 @@ using namespace gnc::compare;
 namespace {
 
 std::map<std::size_t, ChildExit> run_all(std::size_t count, const std::function<std::string(std::size_t)>& task,
-                                         Isolation limits) {
+                                         Isolation limits, std::size_t* started = nullptr) {
   std::map<std::size_t, ChildExit> exits;
-  run_isolated(count, task, limits, [&](std::size_t i, ChildExit&& e) { exits[i] = std::move(e); });
+  const std::size_t n =
+      run_isolated(count, task, limits, [&](std::size_t i, ChildExit&& e) { exits[i] = std::move(e); });
+  if (started) *started = n;
   return exits;
 }
 
 }  // namespace
 
 TEST_CASE("compare returns each child's output to the parent") {
-  const auto exits = run_all(5, [](std::size_t i) { return std::string(100000 + i, 'x'); }, {2, 10});
+  const auto exits = run_all(5, [](std::size_t i) { return std::string(100000 + i, 'x'); }, {2, 10, {}});
   REQUIRE(exits.size() == 5);
   for (const auto& [i, e] : exits) {
     CHECK(e.how == ChildExit::How::exited);
@@ -45,7 +48,7 @@ TEST_CASE("compare reports a child's exception or exit or signal or hang as that
         }
         return "fine";
       },
-      {3, 0.5});
+      {3, 0.5, {}});
   CHECK(exits.at(0).output == "fine");
   CHECK(exits.at(1).code == 1);
   CHECK(exits.at(1).output == "init failed: gain must be > 0");
@@ -73,9 +76,32 @@ TEST_CASE("compare runs at most jobs children at once") {
         std::remove(mine.c_str());
         return std::to_string(running);
       },
-      {2, 10});
+      {2, 10, {}});
   std::system(("rm -rf " + folder).c_str());
   for (const auto& [i, e] : exits) CHECK(std::stoi(e.output) <= 2);
+}
+
+TEST_CASE("compare stops the running children when asked, and starts no more") {
+  // Two children at a time that would run for a minute; the stop comes after 0.3 s.
+  const auto asked = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
+  std::size_t started = 0;
+  const auto exits = run_all(
+      6,
+      [](std::size_t i) -> std::string {
+        if (i == 0) return "quick";
+        std::signal(SIGTERM, SIG_DFL);  // as in gnclab (this test's framework catches SIGTERM)
+        ::sleep(60);
+        return "slow";
+      },
+      {2, 120, [&] { return std::chrono::steady_clock::now() >= asked; }}, &started);
+  CHECK(started == 3);  // 0 finished at once, 1 and 2 were running
+  REQUIRE(exits.size() == 3);
+  CHECK(exits.at(0).how == ChildExit::How::exited);
+  CHECK(exits.at(0).output == "quick");
+  for (std::size_t i : {1, 2}) {
+    CHECK(exits.at(i).how == ChildExit::How::stopped);
+    CHECK(exits.at(i).wall_s < 3);  // stopped, not waited for
+  }
 }
 
 TEST_CASE("compare describes a signal by name") {
