@@ -20,6 +20,9 @@ void MotorLag::advance(const std::array<double, 4>& command_N, double dt_s) {
     thrust_N_ = command_N;
     return;
   }
+  // The flight tick's zero step (the motors taking a new command) moves a lagging motor
+  // nowhere: exp(-0) = 1 says so too, at the price of a libm call.
+  if (dt_s == 0) return;
   const double blend = 1.0 - std::exp(-dt_s / time_constant_s_);
   for (int i = 0; i < 4; ++i) thrust_N_[i] += blend * (command_N[i] - thrust_N_[i]);
 }
