@@ -1,7 +1,9 @@
 #include "run/simulation.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <fmt/format.h>
 #include <memory>
 #include <numbers>
@@ -70,6 +72,12 @@ std::vector<Column> log_columns(const SignalTable& signals) {
   return c;
 }
 
+// Bit for bit, not ==: the same inputs give the same wrench, while == would pass -0 for +0.
+bool same_bits(const std::array<double, 4>& a, const std::array<double, 4>& b) {
+  using Bits = std::array<std::uint64_t, 4>;
+  return std::bit_cast<Bits>(a) == std::bit_cast<Bits>(b);
+}
+
 }  // namespace
 
 RunResult simulate(const scenario::Scenario& sc, LogSink* log) {
@@ -129,7 +137,8 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   while (true) {
     // What the airframe feels now: the motors' thrust with faults and process noise, the rotor
     // wrench, drag in the wind and, in the dynamic environment, gravity's change with height.
-    std::array<double, 4> thrust_N = sim::faulty_thrust(sc.faults, t, motors.thrust_N());
+    const std::array<double, 4> motors_felt_N = motors.thrust_N();
+    std::array<double, 4> thrust_N = sim::faulty_thrust(sc.faults, t, motors_felt_N);
     if (motor_process_noise) add_noise(thrust_N);
     sim::Wrench u = sim::wrench_from_motors(vehicle, thrust_N);
     const double height_m = -x[sim::Z];
@@ -213,12 +222,15 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
     const double dt = t_next - t;
 
     // Everything above is held over the step (zero-order hold), the motors' thrust including
-    // this tick's command when they have no lag.
-    thrust_N = sim::faulty_thrust(sc.faults, t, motors.thrust_N());
-    if (motor_process_noise) add_noise(thrust_N);
-    const Eigen::Vector3d external_force_I_N = u.external_force_I_N;
-    u = sim::wrench_from_motors(vehicle, thrust_N);
-    u.external_force_I_N = external_force_I_N;
+    // this tick's command when they have no lag. Only that command can have moved them since
+    // the top of the loop (same t, same noise): otherwise the rotor wrench there still holds.
+    if (!same_bits(motors.thrust_N(), motors_felt_N)) {
+      thrust_N = sim::faulty_thrust(sc.faults, t, motors.thrust_N());
+      if (motor_process_noise) add_noise(thrust_N);
+      const Eigen::Vector3d external_force_I_N = u.external_force_I_N;
+      u = sim::wrench_from_motors(vehicle, thrust_N);
+      u.external_force_I_N = external_force_I_N;
+    }
     x = sim::rk4_step(model, vehicle, x, u, dt, trig_carry);
     motors.advance(motor_command_N, dt);
     if (physics_step) {
