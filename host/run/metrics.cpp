@@ -16,7 +16,11 @@ constexpr double band_fraction = 0.05;
 // Supervisor modes as firmware/core/supervisor.hpp numbers them.
 constexpr int mode_recovery = 2, mode_shutdown = 3;
 
-double wrap(double angle_rad) { return std::remainder(angle_rad, 2 * std::numbers::pi); }
+// Inside [-pi, pi] remainder() would return the angle itself: skip the libm call.
+double wrap(double angle_rad) {
+  constexpr double pi = std::numbers::pi;
+  return std::abs(angle_rad) <= pi ? angle_rad : std::remainder(angle_rad, 2 * pi);
+}
 
 MetricsAccumulator::MetricsAccumulator(const gnc_state& initial_truth, double hover_thrust_N,
                                        uint32_t estimated_fields)

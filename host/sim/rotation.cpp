@@ -59,7 +59,10 @@ Eigen::Matrix3d euler_rates_from_body_rates(double phi_rad, double theta_rad) {
 double wrap_angle(double angle_rad) {
   constexpr double pi = std::numbers::pi;
   // remainder() is exact and lands in [-pi, pi]; only -pi itself needs moving to the open end.
-  const double wrapped = std::remainder(angle_rad, 2.0 * pi);
+  // It returns an angle already in [-pi, pi] as it is (quotient 0, the tie at +-pi going to the
+  // even 0), so those skip the libm call.
+  const double wrapped =
+      std::abs(angle_rad) <= pi ? angle_rad : std::remainder(angle_rad, 2.0 * pi);
   return wrapped <= -pi ? wrapped + 2.0 * pi : wrapped;
 }
 

@@ -1,7 +1,7 @@
 # The built-in plugins, driven through their static descriptors (the firmware build) and, for
 # the library entries, the loadable modules themselves.
 gnc_add_test(test_plugins
-  SOURCES test_pid.cpp test_descriptors.cpp test_controllers.cpp test_guidance.cpp
+  SOURCES test_pid.cpp test_angle.cpp test_descriptors.cpp test_controllers.cpp test_guidance.cpp
           test_estimators.cpp
   LIBS gnc_controllers_static gnc_guidance_static gnc_estimators_static gnclab_plugins_lib
        ${CMAKE_DL_LIBS})

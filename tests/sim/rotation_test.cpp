@@ -98,6 +98,19 @@ TEST_CASE("sim/rotation: wrap_angle maps onto the half-open interval from minus 
   CHECK(wrapped == doctest::Approx(many_turns - 16 * 2 * pi).epsilon(1e-13));
 }
 
+TEST_CASE("sim/rotation: wrap_angle equals remainder()'s wrap bit for bit, inside the range too") {
+  // The angles inside skip remainder(): it would have returned them unchanged.
+  for (double angle_rad : {std::nextafter(pi, 0.0), std::nextafter(-pi, 0.0), -0.0, 1e-300}) {
+    CHECK(wrap_angle(angle_rad) == angle_rad);
+    CHECK(std::signbit(wrap_angle(angle_rad)) == std::signbit(angle_rad));
+  }
+  for (int k = -40000; k <= 40000; ++k) {
+    const double angle_rad = k * (4 * pi / 40000);  // four turns, either way
+    const double wrapped = std::remainder(angle_rad, 2 * pi);
+    REQUIRE(wrap_angle(angle_rad) == (wrapped <= -pi ? wrapped + 2 * pi : wrapped));
+  }
+}
+
 TEST_CASE("sim/rotation: Euler rates equal body rates at zero attitude") {
   // sin(0) and cos(0) are exact, so the identity is too.
   CHECK(euler_rates_from_body_rates(0, 0) == Eigen::Matrix3d::Identity());
