@@ -50,6 +50,7 @@ SampleOutcome SensorSuite::begin_sample(SensorId id, double t_s) {
   SampleClock& clock = clocks_[std::size_t(id)];
   if (!clock.due(t_s)) return SampleOutcome::none;
   clock.advance();
+  if (faults_.empty()) return SampleOutcome::fresh;  // most runs: no fault list to search twice
   if (sensor_dropped(faults_, id, t_s)) return SampleOutcome::dropped;
   return sensor_frozen(faults_, id, t_s) ? SampleOutcome::frozen : SampleOutcome::fresh;
 }
