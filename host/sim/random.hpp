@@ -36,6 +36,29 @@ constexpr std::uint64_t splitmix64(std::uint64_t& state) {
   return z ^ (z >> 31);
 }
 
+// Layer edges x[i] and the ratios x[i + 1] / x[i] for 128 layers of equal area v under
+// exp(-x^2 / 2); the base layer includes the tail beyond r (Marsaglia, Tsang 2000).
+struct Ziggurat {
+  static constexpr int layers = 128;
+  static constexpr double r = 3.442619855899, v = 9.91256303526217e-3;
+  double x[layers + 1], ratio[layers];
+  Ziggurat() {
+    double f = std::exp(-0.5 * r * r);
+    x[0] = v / f;
+    x[1] = r;
+    x[layers] = 0.0;
+    for (int i = 2; i < layers; ++i) {
+      x[i] = std::sqrt(-2.0 * std::log(v / x[i - 1] + f));
+      f = std::exp(-0.5 * x[i] * x[i]);
+    }
+    for (int i = 0; i < layers; ++i) ratio[i] = x[i + 1] / x[i];
+  }
+};
+
+// Built once at program start rather than on first use: a function-local static would be
+// checked for initialisation on every draw. No draw happens during static initialisation.
+inline const Ziggurat ziggurat_tables;
+
 // xoshiro256** 1.0 (Blackman, Vigna 2018): 32 bytes of state, period 2^256 - 1, about 1 ns per
 // draw; streams from different seeds are independent for any practical run length.
 class NoiseStream {
@@ -65,7 +88,7 @@ class NoiseStream {
   // layer index from bits independent of the abscissa): one 64-bit draw and a multiply in 98.8 %
   // of the calls, exp/log only in the rare wedge and tail cases.
   double normal() {
-    const Ziggurat& z = ziggurat();
+    const Ziggurat& z = ziggurat_tables;
     for (;;) {
       const std::uint64_t bits = next_u64();
       const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;
@@ -81,29 +104,6 @@ class NoiseStream {
 
  private:
   static constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
-  // Layer edges x[i] and the ratios x[i + 1] / x[i] for 128 layers of equal area v under
-  // exp(-x^2 / 2); the base layer includes the tail beyond r (Marsaglia, Tsang 2000).
-  struct Ziggurat {
-    static constexpr int layers = 128;
-    static constexpr double r = 3.442619855899, v = 9.91256303526217e-3;
-    double x[layers + 1], ratio[layers];
-    Ziggurat() {
-      double f = std::exp(-0.5 * r * r);
-      x[0] = v / f;
-      x[1] = r;
-      x[layers] = 0.0;
-      for (int i = 2; i < layers; ++i) {
-        x[i] = std::sqrt(-2.0 * std::log(v / x[i - 1] + f));
-        f = std::exp(-0.5 * x[i] * x[i]);
-      }
-      for (int i = 0; i < layers; ++i) ratio[i] = x[i + 1] / x[i];
-    }
-  };
-  static const Ziggurat& ziggurat() {
-    static const Ziggurat tables;
-    return tables;
-  }
 
   // Beyond r by Marsaglia's exponential rejection (1964).
   double tail(bool negative) {
