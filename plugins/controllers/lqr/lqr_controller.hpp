@@ -4,6 +4,7 @@
 // the full model's horizontal position and velocity errors turned into the heading frame.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <span>
 #include <utility>
@@ -26,7 +27,7 @@ class LqrController {
           "k_matrix does not stabilise the linear hover model: a closed-loop "
           "eigenvalue is unstable or marginal");
     for (int input = 0; input < lqr::input_count; ++input)
-      for (unsigned k = 0; k < states; ++k) gain_[input][k] = float(design.K(input, k));
+      for (unsigned k = 0; k < states; ++k) gain_[k][input] = float(design.K(input, k));
     hover_thrust_N_ = in.vehicle.mass_kg * in.vehicle.gravity_m_s2;
     return GNC_OK;
   }
@@ -37,7 +38,7 @@ class LqrController {
                   gnc_command& command) {
     float error[states];
     for (unsigned k = 0; k < states; ++k) {
-      error[k] = field(reference, fields[k]) - field(state, fields[k]);
+      error[k] = field(reference, k) - field(state, k);
       // The short way round: 179 deg to -179 deg is -2 deg, not 358 deg.
       if (fields[k] == GNC_STATE_PSI) error[k] = lib::wrap_pi(error[k]);
     }
@@ -47,16 +48,18 @@ class LqrController {
       // still answers an error ahead and roll one to the right (unrotated, at 90 deg of yaw
       // the loop would push sideways and spiral away).
       const float c = std::cos(state.euler_rad[2]), s = std::sin(state.euler_rad[2]);
-      for (const auto& [ix, iy] : {std::pair{index(GNC_STATE_X), index(GNC_STATE_Y)},
-                                   std::pair{index(GNC_STATE_VX), index(GNC_STATE_VY)}}) {
+      constexpr std::pair<unsigned, unsigned> horizontal[] = {
+          {index(GNC_STATE_X), index(GNC_STATE_Y)}, {index(GNC_STATE_VX), index(GNC_STATE_VY)}};
+      for (const auto& [ix, iy] : horizontal) {
         const float ex = error[ix], ey = error[iy];
         error[ix] = c * ex + s * ey;
         error[iy] = -s * ex + c * ey;
       }
     }
+    // Each input sums its terms in state order; the four inputs run side by side.
     float u[lqr::input_count] = {};
-    for (int input = 0; input < lqr::input_count; ++input)
-      for (unsigned k = 0; k < states; ++k) u[input] += gain_[input][k] * error[k];
+    for (unsigned k = 0; k < states; ++k)
+      for (int input = 0; input < lqr::input_count; ++input) u[input] += gain_[k][input] * error[k];
     command = {};
     command.mode = GNC_COMMAND_WRENCH;
     command.thrust_N = hover_thrust_N_ + u[0];
@@ -77,13 +80,24 @@ class LqrController {
     return k;
   }
 
-  // The GNC_STATE_* index order, without indexing past the end of a member array.
-  static float field(const gnc_state& s, int index) {
-    const float* const groups[] = {s.pos_I_m, s.euler_rad, s.vel_I_m_s, s.omega_B_rad_s};
-    return groups[index / 3][index % 3];
+  // Where model state k sits in gnc_state: a member array and a component, worked out at
+  // compile time (never indexing past the end of a member array).
+  struct Place {
+    float (gnc_state::*group)[3];
+    unsigned component;
+  };
+  static constexpr std::array<Place, states> places = [] {
+    constexpr float (gnc_state::*groups[])[3] = {&gnc_state::pos_I_m, &gnc_state::euler_rad,
+                                                 &gnc_state::vel_I_m_s, &gnc_state::omega_B_rad_s};
+    std::array<Place, states> p{};
+    for (unsigned k = 0; k < states; ++k) p[k] = {groups[fields[k] / 3], unsigned(fields[k] % 3)};
+    return p;
+  }();
+  static float field(const gnc_state& s, unsigned k) {
+    return (s.*places[k].group)[places[k].component];
   }
 
-  float gain_[lqr::input_count][states] = {};
+  float gain_[states][lqr::input_count] = {};  // K transposed: row k holds the inputs' gains
   float hover_thrust_N_ = 0.0f;
 };
 
