@@ -10,21 +10,44 @@ EulerTrig euler_trig(double phi_rad, double theta_rad, double psi_rad) {
           {std::cos(phi_rad), std::cos(theta_rad), std::cos(psi_rad)}};
 }
 
+namespace {
+
+// Where the Taylor series below are exact to 6e-18 (rotation.hpp).
+constexpr double small_step_rad = 0.05;
+
+// Horner form with the reciprocals folded in: multiplications, no divisions.
+double sin_small(double d) {
+  const double d2 = d * d;
+  return d * (1 - d2 * (1.0 / 6) * (1 - d2 * (1.0 / 20) * (1 - d2 * (1.0 / 42))));
+}
+double cos_small(double d) {
+  const double d2 = d * d;
+  return 1 - d2 * 0.5 * (1 - d2 * (1.0 / 12) * (1 - d2 * (1.0 / 30) * (1 - d2 * (1.0 / 56))));
+}
+
+}  // namespace
+
 EulerTrig shifted(const EulerTrig& a, const double d[3]) {
+  double sd[3], cd[3];
+  if (std::abs(d[0]) <= small_step_rad && std::abs(d[1]) <= small_step_rad &&
+      std::abs(d[2]) <= small_step_rad) {
+    // An integration step's increments: one test for the three, and no branch in the loop, so
+    // the angles run side by side in SIMD lanes.
+    for (int i = 0; i < 3; ++i) {
+      sd[i] = sin_small(d[i]);
+      cd[i] = cos_small(d[i]);
+    }
+  } else {
+    for (int i = 0; i < 3; ++i) {
+      const bool small = std::abs(d[i]) <= small_step_rad;
+      sd[i] = small ? sin_small(d[i]) : std::sin(d[i]);
+      cd[i] = small ? cos_small(d[i]) : std::cos(d[i]);
+    }
+  }
   EulerTrig t;
   for (int i = 0; i < 3; ++i) {
-    double sd, cd;
-    if (std::abs(d[i]) <= 0.05) {
-      const double d2 = d[i] * d[i];
-      // Horner form with the reciprocals folded in: multiplications, no divisions.
-      sd = d[i] * (1 - d2 * (1.0 / 6) * (1 - d2 * (1.0 / 20) * (1 - d2 * (1.0 / 42))));
-      cd = 1 - d2 * 0.5 * (1 - d2 * (1.0 / 12) * (1 - d2 * (1.0 / 30) * (1 - d2 * (1.0 / 56))));
-    } else {
-      sd = std::sin(d[i]);
-      cd = std::cos(d[i]);
-    }
-    t.s[i] = a.s[i] * cd + a.c[i] * sd;
-    t.c[i] = a.c[i] * cd - a.s[i] * sd;
+    t.s[i] = a.s[i] * cd[i] + a.c[i] * sd[i];
+    t.c[i] = a.c[i] * cd[i] - a.s[i] * sd[i];
   }
   return t;
 }
