@@ -174,10 +174,14 @@ int compare_command(const Args& args) {
   const compare::InterruptRequests interrupt;
   const std::vector<compare::RunOutcome> runs = compare::run_plan(
       plan, a.output, {a.jobs, a.timeout_s, [&] { return interrupt.signal() != 0; }}, &progress);
-  if (const int signal = interrupt.signal())
+  // (A signal after the last run has ended interrupts nothing.)
+  const bool interrupted = std::any_of(runs.begin(), runs.end(), [](const compare::RunOutcome& r) {
+    return r.outcome == compare::Outcome::interrupted;
+  });
+  if (interrupted)
     fmt::print(stderr, "compare: interrupted by {}: the runs under way were stopped, the rest not "
                        "started; the summaries cover the runs that completed\n",
-               compare::signal_description(signal));
+               compare::signal_description(interrupt.signal()));
 
   std::vector<std::string> names;
   for (const compare::Variant& v : plan.variants) names.push_back(v.name);
@@ -191,7 +195,7 @@ int compare_command(const Args& args) {
   report::write_report(report_input(plan, summary, runs), a.output / "report.html");
   fmt::print("wrote {} (report.html, summary.md, summary.csv, summary.json, runs.csv)\n",
              a.output.string());
-  if (const int signal = interrupt.signal()) return 128 + signal;  // as the shell reports it
+  if (interrupted) return 128 + interrupt.signal();  // as the shell reports it
   return failures.empty() ? exit_codes::ok : exit_codes::run_stopped;
 }
 

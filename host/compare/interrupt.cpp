@@ -8,11 +8,18 @@ namespace {
 
 volatile std::sig_atomic_t requested = 0;
 bool active = false;
+bool caught_int = false, caught_term = false;
 struct sigaction previous_int, previous_term;
 
 void restore_previous() {
-  sigaction(SIGINT, &previous_int, nullptr);
-  sigaction(SIGTERM, &previous_term, nullptr);
+  if (caught_int) sigaction(SIGINT, &previous_int, nullptr);
+  if (caught_term) sigaction(SIGTERM, &previous_term, nullptr);
+}
+
+// Only over the default: an ignored SIGINT (a background job of a script) stays ignored.
+bool catch_signal(int signal, const struct sigaction& action, struct sigaction& previous) {
+  if (sigaction(signal, nullptr, &previous) != 0 || previous.sa_handler == SIG_IGN) return false;
+  return sigaction(signal, &action, nullptr) == 0;
 }
 
 // In a run's child: Ctrl-C and SIGTERM end the run as they would by default (its log saving
@@ -39,15 +46,18 @@ InterruptRequests::InterruptRequests() {
   struct sigaction action {};
   action.sa_handler = &on_interrupt;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = 0;  // no SA_RESTART: the parent's poll returns at once to notice
-  sigaction(SIGINT, &action, &previous_int);
-  sigaction(SIGTERM, &action, &previous_term);
+  // poll returns on a signal with or without SA_RESTART; the restart keeps writes to a full
+  // terminal from failing with EINTR.
+  action.sa_flags = SA_RESTART;
+  caught_int = catch_signal(SIGINT, action, previous_int);
+  caught_term = catch_signal(SIGTERM, action, previous_term);
   active = true;
 }
 
 InterruptRequests::~InterruptRequests() {
   active = false;
   restore_previous();
+  caught_int = caught_term = false;
 }
 
 int InterruptRequests::signal() const { return requested; }

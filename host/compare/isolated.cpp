@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <poll.h>
 #include <stdexcept>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
@@ -43,7 +44,11 @@ void write_all(int fd, const std::string& text) {
 }
 
 [[noreturn]] void child_main(int fd, std::size_t index,
-                             const std::function<std::string(std::size_t)>& task) {
+                             const std::function<std::string(std::size_t)>& task, pid_t parent) {
+  // A parent that dies (killed, a second Ctrl-C) takes its runs with it instead of leaving them
+  // to run on without a timeout; their logs keep what they flew.
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (::getppid() != parent) ::_exit(1);  // it died before the line above
   // A crashing task must not leave a core file per run behind.
   const rlimit no_core{0, 0};
   setrlimit(RLIMIT_CORE, &no_core);
@@ -69,6 +74,7 @@ Child start_child(std::size_t index, const std::function<std::string(std::size_t
   if (::pipe2(fds, O_CLOEXEC) != 0)
     throw Error(fmt::format("cannot create a pipe for a run: {}", std::strerror(errno)));
   std::fflush(nullptr);  // or the child would flush the parent's buffered output again
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int error = errno;
@@ -78,7 +84,7 @@ Child start_child(std::size_t index, const std::function<std::string(std::size_t
   }
   if (pid == 0) {
     ::close(fds[0]);
-    child_main(fds[1], index, task);
+    child_main(fds[1], index, task, parent);
   }
   ::close(fds[1]);
   ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
@@ -110,18 +116,25 @@ double seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 
 // The child's end, once it has closed its pipe (or been killed): blocks only briefly, because
 // a child closes its pipe just before _exit.
+// `ended_as`: timed_out or stopped when the parent ended the child itself, exited otherwise.
 ChildExit reap(Child& c, ChildExit::How ended_as) {
   int status = 0;
   while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
   }
-  if (c.fd >= 0) ::close(c.fd);
+  drain(c, true);  // what it wrote before it went
   if (c.pidfd >= 0) ::close(c.pidfd);
   ChildExit e;
   e.wall_s = seconds(Clock::now() - c.start);
   e.output = std::move(c.output);
   const bool gave_result = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  if (ended_as != ChildExit::How::exited && !gave_result) {
-    e.how = ended_as;  // timed out, or stopped on request (its output may still be whole)
+  // Stopped means ended by the stop (or the same Ctrl-C): a child that failed on its own
+  // meanwhile keeps its own cause.
+  const int signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  const bool ended_by_stop = signal == SIGTERM || signal == SIGKILL || signal == SIGINT;
+  if (ended_as == ChildExit::How::timed_out && !gave_result) {
+    e.how = ended_as;
+  } else if (ended_as == ChildExit::How::stopped && ended_by_stop) {
+    e.how = ended_as;  // its output may still be whole: a result sent just before
   } else if (WIFSIGNALED(status)) {
     e.how = ChildExit::How::signalled;
     e.code = WTERMSIG(status);
@@ -138,9 +151,8 @@ bool has_exited(pid_t pid) {
 }
 
 // A child asked to stop (SIGTERM, so that its log writes the rows it holds, csv_log.hpp):
-// SIGKILL if it has not gone within a second.
-void await_or_kill(const Child& c) {
-  const auto deadline = Clock::now() + std::chrono::seconds(1);
+// SIGKILL if it has not gone by the deadline.
+void await_or_kill(const Child& c, Clock::time_point deadline) {
   while (!has_exited(c.pid) && Clock::now() < deadline) {
     if (c.pidfd >= 0) {
       pollfd p{c.pidfd, POLLIN, 0};
@@ -164,12 +176,18 @@ std::size_t run_isolated(std::size_t count, const std::function<std::string(std:
   std::vector<Child> running;
   std::vector<pollfd> fds;
   std::size_t next = 0;
+  // Once asked to stop: no new child, every running one gets SIGTERM (its log keeps what it
+  // flew), and whichever is left a second later SIGKILL.
   bool stopping = false;
+  Clock::time_point stop_deadline{};
+  const auto check_stop = [&] {
+    if (stopping || !limits.stop_requested || !limits.stop_requested()) return;
+    stopping = true;
+    stop_deadline = Clock::now() + std::chrono::seconds(1);
+    for (const Child& c : running) ::kill(c.pid, SIGTERM);
+  };
   while ((next < count && !stopping) || !running.empty()) {
-    if (!stopping && limits.stop_requested && limits.stop_requested()) {
-      stopping = true;
-      for (const Child& c : running) ::kill(c.pid, SIGTERM);  // its log keeps what it flew
-    }
+    check_stop();
     while (!stopping && next < count && running.size() < jobs) {
       try {
         running.push_back(start_child(next, task));
@@ -194,6 +212,8 @@ std::size_t run_isolated(std::size_t count, const std::function<std::string(std:
                                      [](const Child& c) { return c.fd < 0 && c.pidfd < 0; });
     if (closing) wait = std::min(wait, std::chrono::milliseconds(1));
     ::poll(fds.data(), fds.size(), int(std::max<int64_t>(0, wait.count())));
+    // A signal cuts the poll short: the children the same Ctrl-C ended count as stopped.
+    check_stop();
 
     for (Child& c : running)
       for (const pollfd& p : fds)
@@ -203,13 +223,17 @@ std::size_t run_isolated(std::size_t count, const std::function<std::string(std:
       Child& c = running[i];
       const bool exited = (c.fd < 0 || c.pidfd >= 0) && has_exited(c.pid);
       if (exited) drain(c, true);
-      const bool timed_out = !exited && Clock::now() - c.start >= timeout;
+      const bool timed_out = !exited && !stopping && Clock::now() - c.start >= timeout;
       if (!exited && !timed_out && !stopping) {
         ++i;
         continue;
       }
-      if (timed_out) ::kill(c.pid, SIGTERM);  // (a stopping child has had its SIGTERM above)
-      if (!exited) await_or_kill(c);
+      if (timed_out) {
+        ::kill(c.pid, SIGTERM);
+        await_or_kill(c, Clock::now() + std::chrono::seconds(1));
+      } else if (!exited) {
+        await_or_kill(c, stop_deadline);
+      }
       const auto ended_as = timed_out ? ChildExit::How::timed_out
                             : stopping ? ChildExit::How::stopped
                                        : ChildExit::How::exited;

@@ -21,8 +21,8 @@ struct ChildExit {
 struct Isolation {
   unsigned jobs = 1;        // children at a time, >= 1
   double timeout_s = 120;   // wall time after which a child is stopped (SIGTERM, 1 s later SIGKILL)
-  // Asked between waits (at least every 0.2 s, and at once after a signal): once true, no new
-  // child starts and the running ones are stopped as on a timeout. Never asked when empty.
+  // Asked between waits (at least every 0.2 s): once true, no new child starts and the running
+  // ones are stopped as on a timeout (How::stopped, unless one ended otherwise meanwhile).
   std::function<bool()> stop_requested;
 };
 
@@ -32,8 +32,9 @@ struct Isolation {
 // and exits with 1. `finished(index, exit)` is called in the parent as each child ends, in
 // completion order; `idle()` is called at least every 0.2 s while children run (to redraw
 // progress). The child never returns into the caller's code: it leaves with _exit, running no
-// destructors or atexit handlers of the parent's state. Returns how many tasks were started
-// (0 .. n-1): fewer than `count` only when stopped.
+// destructors or atexit handlers of the parent's state. A child whose parent dies gets SIGTERM
+// (Linux). Returns how many tasks were started (task 0 .. that - 1): fewer than `count` only
+// when stopped.
 std::size_t run_isolated(std::size_t count, const std::function<std::string(std::size_t)>& task,
                   const Isolation& limits,
                   const std::function<void(std::size_t, ChildExit&&)>& finished,

@@ -104,8 +104,9 @@ std::string fly(const Plan& plan, RunOutcome run) {
   return encode_result(result);
 }
 
-// In the parent: what a child's exit says about its run.
-void classify(RunOutcome& run, ChildExit&& exit, const Isolation& limits) {
+// In the parent: what a child's exit says about its run. True when the child reported the run
+// itself (and wrote its metrics.json).
+bool classify(RunOutcome& run, ChildExit&& exit, const Isolation& limits) {
   if (exit.how == ChildExit::How::stopped) {
     if (decode_result(exit.output)) {
       exit.how = ChildExit::How::exited;  // it had finished and sent its whole result
@@ -113,7 +114,7 @@ void classify(RunOutcome& run, ChildExit&& exit, const Isolation& limits) {
     } else {
       run.outcome = Outcome::interrupted;
       run.message = "stopped when the compare was interrupted; its log holds what it flew";
-      return;
+      return false;
     }
   }
   switch (exit.how) {
@@ -122,35 +123,36 @@ void classify(RunOutcome& run, ChildExit&& exit, const Isolation& limits) {
       run.message = fmt::format("no result after {:g} s; killed (raise --timeout if the run is "
                                 "just slow)",
                                 limits.timeout_s);
-      return;
+      return false;
     case ChildExit::How::signalled:
       run.outcome = Outcome::signalled;
       run.message = fmt::format("the run's process was killed by {}", signal_description(exit.code));
-      return;
+      return false;
     case ChildExit::How::stopped:
     case ChildExit::How::exited: break;
   }
   run.outcome = Outcome::error;
   if (exit.code == 1) {
     run.message = one_line(exit.output);
-    return;
+    return false;
   }
   if (exit.code != 0) {
     run.message = fmt::format("the run's process exited with code {} before reporting a result "
                               "(a plugin called exit?)",
                               exit.code);
-    return;
+    return false;
   }
   const std::optional<DecodedResult> r = decode_result(exit.output);
   if (!r) {
     run.message = "the run's process sent an unreadable result";
-    return;
+    return false;
   }
   run.outcome = r->outcome;
   run.message = r->message;
   run.end_time_s = r->end_time_s;
   run.ticks = r->ticks;
   run.figures = r->figures;
+  return true;
 }
 
 }  // namespace
@@ -234,9 +236,7 @@ std::vector<RunOutcome> run_plan(const Plan& plan, const fs::path& output, const
       runs.size(), [&](std::size_t i) { return fly(plan, runs[i]); }, limits,
       [&](std::size_t i, ChildExit&& exit) {
         RunOutcome& r = runs[i];
-        const bool gave_result = exit.how == ChildExit::How::exited && exit.code == 0;
-        classify(r, std::move(exit), limits);
-        if (!gave_result) {
+        if (!classify(r, std::move(exit), limits)) {
           std::error_code error;
           fs::create_directories(r.folder, error);
           write_metrics_json(r.folder / "metrics.json", plan, r, nullptr);
@@ -252,8 +252,14 @@ std::vector<RunOutcome> run_plan(const Plan& plan, const fs::path& output, const
         if (progress) progress->refresh();
       });
   for (std::size_t i = started; i < runs.size(); ++i) {
-    runs[i].outcome = Outcome::interrupted;
-    runs[i].message = "not flown: the compare was interrupted";
+    RunOutcome& r = runs[i];
+    r.outcome = Outcome::interrupted;
+    r.message = "not flown: the compare was interrupted";
+    // Not an earlier compare's files in its place: the report would show them as this run's.
+    std::error_code error;
+    fs::remove_all(r.folder, error);
+    fs::create_directories(r.folder, error);
+    write_metrics_json(r.folder / "metrics.json", plan, r, nullptr);
   }
   if (progress) progress->finish();
   return runs;

@@ -137,42 +137,57 @@ def isolates_segfault_hang_and_nan():
 
 
 def interrupted_compare_summarises_what_flew():
-    """SIGINT while a run hangs: that run stopped with its log, no more started, the rest summarised."""
-    folder = f"{OUT}/run"
-    hanging_log = f"{folder}/hang/seed_1/log.csv"
-    p = subprocess.Popen([GNCLAB, "compare", f"{SCENARIOS}/interrupt.toml", "--jobs", "1", "-o", folder],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while not os.path.exists(hanging_log) and time.monotonic() < deadline and p.poll() is None:
-        time.sleep(0.05)
-    time.sleep(1.5)  # into the hang, which starts 1 s into the flight
-    p.send_signal(signal.SIGINT)  # the parent alone: it stops its children itself
-    try:
-        stdout, stderr = p.communicate(timeout=20)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        fail("gnclab compare did not stop within 20 s of SIGINT")
-    if p.returncode != 130 or "interrupted by SIGINT" not in stderr:
-        fail(f"interrupted compare: exit {p.returncode}, expected 130\n{stdout}\n{stderr}")
-    outcomes = {(x["variant"], x["seed"]): (x["outcome"], x["message"]) for x in rows(folder)}
-    expected = {("good", s): "completed" for s in ("1", "2", "3")}
-    expected.update({("hang", s): "interrupted" for s in ("1", "2", "3")})
-    if {k: v[0] for k, v in outcomes.items()} != expected:
-        fail(f"runs.csv outcomes: {outcomes}")
-    if "stopped" not in outcomes[("hang", "1")][1] or "not flown" not in outcomes[("hang", "3")][1]:
-        fail(f"the interrupted runs' messages do not say what happened: {outcomes}")
-    with open(hanging_log) as f:
-        last_t = float([line for line in f.read().split("\n") if line][-1].split(",")[0])
-    if not 0.95 <= last_t < 1.0:
-        fail(f"the stopped run's log ends at t = {last_t} s, not just before its hang at 1 s")
-    with open(f"{folder}/summary.json") as f:
-        variants = {v["name"]: v for v in json.load(f)["variants"]}
-    if (variants["good"]["completed"], variants["hang"]["interrupted"]) != (3, 3):
-        fail(f"summary.json counts are wrong: {variants}")
-    if variants["good"]["figures"]["position_rms_error"]["mean"] is None:
-        fail("summary.json has no statistics for the runs that completed")
-    if not os.path.isfile(f"{folder}/report.html") or "wrote" not in stdout:
-        fail(f"the report was not written:\n{stdout}")
+    """Ctrl-C while a run hangs: that run stopped with its log, no more started, the rest summarised.
+    Once to the parent alone (it stops its children itself), once to the process group (as a
+    terminal sends it: the children get it too)."""
+    for case, group in (("parent", False), ("group", True)):
+        folder = f"{OUT}/{case}"
+        # An earlier compare's run in the folder, which this one will not fly.
+        os.makedirs(f"{folder}/hang/seed_3")
+        with open(f"{folder}/hang/seed_3/log.csv", "w") as f:
+            f.write("t_s\n0\n")
+        hanging_log = f"{folder}/hang/seed_1/log.csv"
+        p = subprocess.Popen([GNCLAB, "compare", f"{SCENARIOS}/interrupt.toml", "--jobs", "1", "-o", folder],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=group)
+        deadline = time.monotonic() + 60
+        while not os.path.exists(hanging_log) and time.monotonic() < deadline and p.poll() is None:
+            time.sleep(0.05)
+        time.sleep(1.5)  # into the hang, which starts 1 s into the flight
+        if group:
+            os.killpg(p.pid, signal.SIGINT)
+        else:
+            p.send_signal(signal.SIGINT)
+        try:
+            stdout, stderr = p.communicate(timeout=20)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            fail(f"{case}: gnclab compare did not stop within 20 s of SIGINT")
+        if p.returncode != 130 or "interrupted by SIGINT" not in stderr:
+            fail(f"{case}: interrupted compare: exit {p.returncode}, expected 130\n{stdout}\n{stderr}")
+        outcomes = {(x["variant"], x["seed"]): (x["outcome"], x["message"]) for x in rows(folder)}
+        expected = {("good", s): "completed" for s in ("1", "2", "3")}
+        expected.update({("hang", s): "interrupted" for s in ("1", "2", "3")})
+        if {k: v[0] for k, v in outcomes.items()} != expected:
+            fail(f"{case}: runs.csv outcomes: {outcomes}")
+        if "stopped" not in outcomes[("hang", "1")][1] or "not flown" not in outcomes[("hang", "3")][1]:
+            fail(f"{case}: the interrupted runs' messages do not say what happened: {outcomes}")
+        with open(hanging_log) as f:
+            last_t = float([line for line in f.read().split("\n") if line][-1].split(",")[0])
+        if not 0.95 <= last_t < 1.0:
+            fail(f"{case}: the stopped run's log ends at t = {last_t} s, not just before its hang at 1 s")
+        if os.path.exists(f"{folder}/hang/seed_3/log.csv"):
+            fail(f"{case}: a run not flown keeps an earlier compare's log")
+        with open(f"{folder}/hang/seed_3/metrics.json") as f:
+            if json.load(f)["outcome"] != "interrupted":
+                fail(f"{case}: a run not flown has no metrics.json saying so")
+        with open(f"{folder}/summary.json") as f:
+            variants = {v["name"]: v for v in json.load(f)["variants"]}
+        if (variants["good"]["completed"], variants["hang"]["interrupted"]) != (3, 3):
+            fail(f"{case}: summary.json counts are wrong: {variants}")
+        if variants["good"]["figures"]["position_rms_error"]["mean"] is None:
+            fail(f"{case}: summary.json has no statistics for the runs that completed")
+        if not os.path.isfile(f"{folder}/report.html") or "wrote" not in stdout:
+            fail(f"{case}: the report was not written:\n{stdout}")
 
 
 def run_flies_one_compare_run_alone():

@@ -1,7 +1,7 @@
 // Child-process isolation: whatever a task does, the parent gets a result for it.
-#include <chrono>
 #include <doctest/doctest.h>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <stdexcept>
@@ -82,25 +82,28 @@ TEST_CASE("compare runs at most jobs children at once") {
 }
 
 TEST_CASE("compare stops the running children when asked, and starts no more") {
-  // Two children at a time that would run for a minute; the stop comes after 0.3 s.
-  const auto asked = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
+  // Two children at a time that would run for a minute, but task 0, which ends at once. The
+  // stop comes once task 2 is running (its marker file exists).
+  const std::string marker = "/tmp/gnclab_isolated_stop_" + std::to_string(::getpid());
   std::size_t started = 0;
   const auto exits = run_all(
       6,
-      [](std::size_t i) -> std::string {
+      [&](std::size_t i) -> std::string {
         if (i == 0) return "quick";
         std::signal(SIGTERM, SIG_DFL);  // as in gnclab (this test's framework catches SIGTERM)
+        if (i == 2) std::fclose(std::fopen(marker.c_str(), "w"));
         ::sleep(60);
         return "slow";
       },
-      {2, 120, [&] { return std::chrono::steady_clock::now() >= asked; }}, &started);
-  CHECK(started == 3);  // 0 finished at once, 1 and 2 were running
+      {2, 120, [&] { return ::access(marker.c_str(), F_OK) == 0; }}, &started);
+  std::remove(marker.c_str());
+  CHECK(started == 3);
   REQUIRE(exits.size() == 3);
   CHECK(exits.at(0).how == ChildExit::How::exited);
   CHECK(exits.at(0).output == "quick");
   for (std::size_t i : {1, 2}) {
     CHECK(exits.at(i).how == ChildExit::How::stopped);
-    CHECK(exits.at(i).wall_s < 3);  // stopped, not waited for
+    CHECK(exits.at(i).wall_s < 5);  // stopped, not waited for
   }
 }
 
