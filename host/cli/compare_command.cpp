@@ -20,7 +20,7 @@ namespace gnc::cli {
 
 namespace fs = std::filesystem;
 
-const char* const compare_help = R"(usage: gnclab compare SCENARIO... [-o DIR] [--jobs N] [--seeds N | --seed-list A,B,C] [--timeout S]
+const char* const compare_help = R"(usage: gnclab compare SCENARIO... [-o DIR] [--jobs N] [--seeds N | --seed-list A,B,C] [--timeout S] [--no-log]
 
 Flies every variant over the same seeds and compares their metrics. Each SCENARIO is one
 variant (named by its name), or, when it has [[variant]] tables, one variant per table. A
@@ -32,6 +32,8 @@ the same draw for a seed (format: scenarios/README.md, "Compare").
   --seeds N         seeds 1..N, overriding the scenarios' [monte_carlo]
   --seed-list A,B   exactly these seeds
   --timeout S       seconds of wall time after which a run is killed (default 120)
+  --no-log          no run writes its log.csv (as [output] log = false in every scenario): a
+                    large Monte Carlo's metrics without ~7 MB of log per minute flown
 
 Writes into DIR: <variant>/seed_<n>/ (log.csv, metrics.json) for every run, runs.csv (one row
 per run), summary.csv, summary.json and summary.md (schemas: host/compare/README.md), and
@@ -62,6 +64,7 @@ struct CompareArgs {
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   std::optional<std::vector<uint64_t>> seeds;
   double timeout_s = 120;
+  bool no_log = false;
 };
 
 CompareArgs parse_compare_args(const Args& args) {
@@ -103,6 +106,8 @@ CompareArgs parse_compare_args(const Args& args) {
       if (error != std::errc{} || end != text.data() + text.size() || !(t > 0) || !std::isfinite(t))
         throw UsageError{fmt::format("--timeout expects a number of seconds > 0, got '{}'", text)};
       a.timeout_s = t;
+    } else if (option == "--no-log") {
+      a.no_log = true;
     } else if (option.starts_with("-")) {
       throw UsageError{fmt::format("unknown option '{}'", option)};
     } else {
@@ -159,7 +164,9 @@ int compare_command(const Args& args) {
   const CompareArgs a = parse_compare_args(args);
   plugins::Registry registry = default_registry();
   // Everything is loaded and validated before the first run is forked.
-  const compare::Plan plan = compare::load_plan(a.scenarios, a.seeds, registry);
+  compare::Plan plan = compare::load_plan(a.scenarios, a.seeds, registry);
+  if (a.no_log)
+    for (compare::Variant& v : plan.variants) v.scenario.output.log = false;
 
   std::error_code ec;
   fs::create_directories(a.output, ec);

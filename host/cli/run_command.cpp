@@ -21,7 +21,7 @@ namespace gnc::cli {
 
 namespace fs = std::filesystem;
 
-const char* const run_help = R"(usage: gnclab run SCENARIO [-o DIR] [--variant NAME] [--seed N]
+const char* const run_help = R"(usage: gnclab run SCENARIO [-o DIR] [--variant NAME] [--seed N] [--no-log]
 
 Flies SCENARIO and prints its metrics. Writes into DIR (default: out/<scenario name>, and
 out/<scenario name>/<variant>/seed_<n> for a variant):
@@ -32,6 +32,7 @@ out/<scenario name>/<variant>/seed_<n> for a variant):
   --variant NAME fly one [[variant]] of a compare scenario; with --seed, the very run `gnclab
                  compare` flies for that variant and seed, its dispersion draw included (the
                  logs are identical). Without --variant, a scenario with variants is refused.
+  --no-log       no log.csv (as [output] log = false): metrics only
 Exit code 0 when the flight ran to the end, 3 when it ended early (crash, plugin failure,
 NaN), 1 for bad input.
 )";
@@ -66,6 +67,7 @@ struct RunArgs {
   fs::path output;
   std::optional<std::string> variant;
   std::optional<uint64_t> seed;
+  bool no_log = false;
 };
 
 RunArgs parse_run_args(const Args& args, bool allow_run_options) {
@@ -82,6 +84,8 @@ RunArgs parse_run_args(const Args& args, bool allow_run_options) {
       if (!has_value) throw UsageError{"--seed needs a seed"};
       r.seed = parse_count("--seed", args[i + 1]);
       ++i;
+    } else if (allow_run_options && args[i] == "--no-log") {
+      r.no_log = true;
     } else if (args[i].starts_with("-")) {
       throw UsageError{fmt::format("unknown option '{}'", args[i])};
     } else if (r.scenario.empty()) {
@@ -179,7 +183,11 @@ int run_command(const Args& args) {
                             out_dir.string(), ec ? ec.message() : "not a folder"));
 
   std::unique_ptr<run::CsvLog> log;
-  if (sc.output.log) log = std::make_unique<run::CsvLog>(out_dir / "log.csv");
+  if (sc.output.log && !a.no_log) {
+    log = std::make_unique<run::CsvLog>(out_dir / "log.csv");
+  } else {
+    fs::remove(out_dir / "log.csv", ec);  // not an earlier run's log beside this run's metrics
+  }
   const run::RunResult result = run::simulate(sc, log.get());
   for (const std::string& w : result.plugin_warnings) fmt::print(stderr, "gnclab: warning: {}\n", w);
   write_metrics_json(out_dir / "metrics.json", sc, result);

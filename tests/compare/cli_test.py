@@ -86,6 +86,29 @@ def file_variants_and_seed_list():
             fail(f"{v}/seed_7/log.csv missing")
 
 
+def no_log_writes_metrics_only():
+    """--no-log: every run's metrics, the summaries and the report, no log.csv; as run --no-log."""
+    folder = f"{OUT}/compare"
+    compare(f"{SCENARIOS}/short_hover.toml", "--seeds", "2", "--no-log", "-o", folder)
+    for seed in ("1", "2"):
+        run = f"{folder}/short_hover/seed_{seed}"
+        if os.path.exists(f"{run}/log.csv") or not os.path.isfile(f"{run}/metrics.json"):
+            fail(f"{run}: a log.csv written, or no metrics.json")
+    if any(r["outcome"] != "completed" or not r["position_rms_error_m"] for r in rows(folder)):
+        fail(f"runs.csv without the metrics: {rows(folder)}")
+    if not os.path.isfile(f"{folder}/report.html"):
+        fail("no report.html without logs")
+    # gnclab run: a log from an earlier run in the folder goes too (it is not this run's).
+    alone = f"{OUT}/alone"
+    for extra in ([], ["--no-log"]):
+        r = subprocess.run([GNCLAB, "run", f"{SCENARIOS}/short_hover.toml", "-o", alone, *extra],
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            fail(f"gnclab run {' '.join(extra)}: exit {r.returncode}\n{r.stdout}\n{r.stderr}")
+        if os.path.exists(f"{alone}/log.csv") != (not extra):
+            fail(f"gnclab run {' '.join(extra)}: log.csv {'missing' if not extra else 'left behind'}")
+
+
 def isolates_segfault_hang_and_nan():
     folder = f"{OUT}/run"
     r = compare(f"{SCENARIOS}/isolation.toml", "--jobs", "2", "--timeout", "3", "-o", folder, expect=3)
