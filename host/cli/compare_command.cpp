@@ -20,7 +20,7 @@ namespace gnc::cli {
 
 namespace fs = std::filesystem;
 
-const char* const compare_help = R"(usage: gnclab compare SCENARIO... [-o DIR] [--jobs N] [--seeds N | --seed-list A,B,C] [--timeout S] [--no-log]
+const char* const compare_help = R"(usage: gnclab compare SCENARIO... [-o DIR] [--jobs N] [--seeds N | --seed-list A,B,C] [--timeout S] [--no-log] [--resume]
 
 Flies every variant over the same seeds and compares their metrics. Each SCENARIO is one
 variant (named by its name), or, when it has [[variant]] tables, one variant per table. A
@@ -34,6 +34,9 @@ the same draw for a seed (format: scenarios/README.md, "Compare").
   --timeout S       seconds of wall time after which a run is killed (default 120)
   --no-log          no run writes its log.csv (as [output] log = false in every scenario): a
                     large Monte Carlo's metrics without ~7 MB of log per minute flown
+  --resume          keep the runs an earlier compare into DIR flew with exactly this setup
+                    (same gnclab, scenario text, plugin libraries, dispersion and seed: the
+                    fingerprint in each metrics.json) and fly only the others, e.g. after Ctrl-C
 
 Writes into DIR: <variant>/seed_<n>/ (log.csv, metrics.json) for every run, runs.csv (one row
 per run), summary.csv, summary.json and summary.md (schemas: host/compare/README.md), and
@@ -65,6 +68,7 @@ struct CompareArgs {
   std::optional<std::vector<uint64_t>> seeds;
   double timeout_s = 120;
   bool no_log = false;
+  bool resume = false;
 };
 
 CompareArgs parse_compare_args(const Args& args) {
@@ -108,6 +112,8 @@ CompareArgs parse_compare_args(const Args& args) {
       a.timeout_s = t;
     } else if (option == "--no-log") {
       a.no_log = true;
+    } else if (option == "--resume") {
+      a.resume = true;
     } else if (option.starts_with("-")) {
       throw UsageError{fmt::format("unknown option '{}'", option)};
     } else {
@@ -180,7 +186,13 @@ int compare_command(const Args& args) {
   compare::Progress progress(total, stderr);
   const compare::InterruptRequests interrupt;
   const std::vector<compare::RunOutcome> runs = compare::run_plan(
-      plan, a.output, {a.jobs, a.timeout_s, [&] { return interrupt.signal() != 0; }}, &progress);
+      plan, a.output, {a.jobs, a.timeout_s, [&] { return interrupt.signal() != 0; }}, &progress,
+      a.resume);
+  if (a.resume) {
+    const auto kept = std::count_if(runs.begin(), runs.end(), [](const compare::RunOutcome& r) { return r.kept; });
+    fmt::print(stderr, "compare: --resume kept {} of {} runs from {}; flew the others\n", kept,
+               runs.size(), a.output.string());
+  }
   // (A signal after the last run has ended interrupts nothing.)
   const bool interrupted = std::any_of(runs.begin(), runs.end(), [](const compare::RunOutcome& r) {
     return r.outcome == compare::Outcome::interrupted;

@@ -50,11 +50,18 @@ std::string folder_name(const std::string& name) {
   return folder;
 }
 
-// The scenario table with [[variant]] and [monte_carlo] removed: they belong to compare.
-scenario::Scenario validate(toml::table table, const ScenarioFile& file, plugins::Registry& registry) {
+// The scenario table with [[variant]] and [monte_carlo] removed (they belong to compare), as
+// a variant; its text with the keys in order, without the file's comments and layout.
+Variant validate(std::string name, toml::table table, const ScenarioFile& file,
+                 plugins::Registry& registry, bool from_variant_table) {
   table.erase("variant");
   table.erase("monte_carlo");
-  return scenario::scenario_from_table(table, file.path, file.text, registry);
+  std::ostringstream text;
+  text << table;
+  Variant v{std::move(name), "", scenario::scenario_from_table(table, file.path, file.text, registry),
+            from_variant_table, text.str()};
+  v.folder = folder_name(v.name);
+  return v;
 }
 
 // A file's [[variant]] tables; null when it has none.
@@ -90,9 +97,10 @@ void add_variants(const ScenarioFile& file, plugins::Registry& registry, std::ve
   toml::table root = parse(file);
   const toml::array* variants = variant_tables(root, reader);
   if (!variants) {
-    scenario::Scenario sc = validate(std::move(root), file, registry);
-    std::string name = sc.name;
-    out.push_back({name, folder_name(name), std::move(sc)});
+    Variant v = validate("", std::move(root), file, registry, false);
+    v.name = v.scenario.name;
+    v.folder = folder_name(v.name);
+    out.push_back(std::move(v));
     return;
   }
   for (std::size_t i = 0; i < variants->size(); ++i) {
@@ -102,7 +110,7 @@ void add_variants(const ScenarioFile& file, plugins::Registry& registry, std::ve
     overrides.erase("name");
     try {
       merge_overrides(table, std::move(overrides), file.path.string());
-      out.push_back({name, folder_name(name), validate(std::move(table), file, registry), true});
+      out.push_back(validate(name, std::move(table), file, registry, true));
     } catch (const Error& e) {
       throw Error(fmt::format("variant '{}': {}", name, e.what()));
     }

@@ -5,10 +5,13 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "common/error.hpp"
 #include "common/json.hpp"
+#include "common/json_reader.hpp"
+#include "compare/fingerprint.hpp"
 
 namespace gnc::compare {
 namespace {
@@ -44,6 +47,7 @@ void write_metrics_json(const fs::path& file, const Plan& plan, const RunOutcome
   text += fmt::format("  \"scenario\": {},\n", json::quote(v.scenario.file.string()));
   text += fmt::format("  \"name\": {},\n", json::quote(v.scenario.name));
   text += fmt::format("  \"seed\": {},\n", run.seed);
+  text += fmt::format("  \"fingerprint\": {},\n", json::quote(run.fingerprint));
   text += fmt::format("  \"outcome\": {},\n", json::quote(outcome_name(run.outcome)));
   text += fmt::format("  \"status\": {},\n",
                       quoted_or_null(result ? std::optional<std::string>(run::status_name(result->status))
@@ -221,8 +225,65 @@ std::optional<DecodedResult> decode_result(const std::string& record) {
   return std::nullopt;
 }
 
+namespace {
+
+// An earlier compare's result for this very run, read back from its metrics.json (numbers in
+// shortest round-trip form: the same doubles). False when there is none to keep.
+bool keep_earlier(const Plan& plan, RunOutcome& run) {
+  std::ifstream in(run.folder / "metrics.json");
+  if (!in) return false;
+  std::stringstream text;
+  text << in.rdbuf();
+  json::Value doc;
+  try {
+    doc = json::parse(text.str());
+  } catch (const Error&) {
+    return false;  // cut short (a killed compare): fly it again
+  }
+  using Type = json::Value::Type;
+  const auto string_of = [&](const char* key) -> std::optional<std::string> {
+    const json::Value* v = doc.find(key);
+    return v && v->type == Type::string ? std::optional(v->string) : std::nullopt;
+  };
+  const auto number_of = [&](const char* key) -> std::optional<double> {
+    const json::Value* v = doc.find(key);
+    return v && v->type == Type::number ? std::optional(v->number) : std::nullopt;
+  };
+  const std::optional<std::string> fingerprint = string_of("fingerprint"), outcome = string_of("outcome"),
+                                   message = string_of("message");
+  const std::optional<double> end_time = number_of("end_time_s"), ticks = number_of("ticks");
+  const json::Value* metrics = doc.find("metrics");
+  if (fingerprint != run.fingerprint || !outcome || !message || !end_time || !ticks || !metrics ||
+      metrics->type != Type::object)
+    return false;
+  // The simulator's own outcomes repeat; a signal, timeout or interrupt may not.
+  const Outcome simulated[] = {Outcome::completed, Outcome::crashed, Outcome::plugin_failed,
+                               Outcome::non_finite};
+  const Outcome* found = std::find_if(std::begin(simulated), std::end(simulated),
+                                      [&](Outcome o) { return *outcome == outcome_name(o); });
+  if (found == std::end(simulated)) return false;
+  if (plan.variants[run.variant].scenario.output.log && !fs::exists(run.folder / "log.csv"))
+    return false;
+  std::vector<run::Figure> figures;
+  for (std::size_t i = 0; i < metrics->items.size(); ++i) {
+    const json::Value* value = metrics->items[i].find("value");
+    const json::Value* unit = metrics->items[i].find("unit");
+    if (!value || value->type != Type::number || !unit || unit->type != Type::string) return false;
+    figures.push_back({metrics->keys[i], value->number, unit->string});
+  }
+  run.outcome = *found;
+  run.message = *message;
+  run.end_time_s = *end_time;
+  run.ticks = uint32_t(*ticks);
+  run.figures = std::move(figures);
+  run.kept = true;
+  return true;
+}
+
+}  // namespace
+
 std::vector<RunOutcome> run_plan(const Plan& plan, const fs::path& output, const Isolation& limits,
-                                 Progress* progress) {
+                                 Progress* progress, bool resume) {
   std::vector<RunOutcome> runs;
   for (std::size_t v = 0; v < plan.variants.size(); ++v)
     for (const uint64_t seed : plan.monte_carlo.seeds) {
@@ -230,12 +291,21 @@ std::vector<RunOutcome> run_plan(const Plan& plan, const fs::path& output, const
       r.variant = v;
       r.seed = seed;
       r.folder = output / plan.variants[v].folder / fmt::format("seed_{}", seed);
+      r.fingerprint = run_fingerprint(plan.variants[v], plan.monte_carlo.dispersion, seed);
       runs.push_back(std::move(r));
     }
+  std::vector<std::size_t> to_fly;  // indices into runs
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (resume && keep_earlier(plan, runs[i])) {
+      if (progress) progress->run_finished("");
+    } else {
+      to_fly.push_back(i);
+    }
+  }
   const std::size_t started = run_isolated(
-      runs.size(), [&](std::size_t i) { return fly(plan, runs[i]); }, limits,
-      [&](std::size_t i, ChildExit&& exit) {
-        RunOutcome& r = runs[i];
+      to_fly.size(), [&](std::size_t k) { return fly(plan, runs[to_fly[k]]); }, limits,
+      [&](std::size_t k, ChildExit&& exit) {
+        RunOutcome& r = runs[to_fly[k]];
         if (!classify(r, std::move(exit), limits)) {
           std::error_code error;
           fs::create_directories(r.folder, error);
@@ -251,8 +321,8 @@ std::vector<RunOutcome> run_plan(const Plan& plan, const fs::path& output, const
       [&] {
         if (progress) progress->refresh();
       });
-  for (std::size_t i = started; i < runs.size(); ++i) {
-    RunOutcome& r = runs[i];
+  for (std::size_t k = started; k < to_fly.size(); ++k) {
+    RunOutcome& r = runs[to_fly[k]];
     r.outcome = Outcome::interrupted;
     r.message = "not flown: the compare was interrupted";
     // Not an earlier compare's files in its place: the report would show them as this run's.

@@ -29,6 +29,8 @@ struct RunOutcome {
   double end_time_s = 0;
   uint32_t ticks = 0;
   std::vector<run::Figure> figures;  // empty when the child gave no result
+  std::string fingerprint;           // fingerprint.hpp; in metrics.json
+  bool kept = false;                 // taken from an earlier compare's folder (resume)
 };
 
 // Flies every variant over every seed and returns the outcomes sorted by variant, then seed
@@ -36,9 +38,11 @@ struct RunOutcome {
 // <output>/<variant folder>/seed_<seed>/ (log.csv unless [output] log = false, metrics.json);
 // for a child that gave no result the parent writes a metrics.json with the cause.
 // When limits.stop_requested turns true, the runs under way are stopped and the rest are not
-// started: all of them `interrupted`. `progress` may be null.
+// started: all of them `interrupted`. With `resume`, a run whose folder holds the metrics.json
+// of the same run (same fingerprint, an outcome of the simulator's own, its log.csv when the
+// scenario logs) is kept as it is, not flown again. `progress` may be null.
 std::vector<RunOutcome> run_plan(const Plan& plan, const std::filesystem::path& output,
-                                 const Isolation& limits, Progress* progress);
+                                 const Isolation& limits, Progress* progress, bool resume = false);
 
 // The record a child sends its parent: versioned text lines, numbers in shortest round-trip
 // form, so the parent gets the exact doubles. decode_result returns std::nullopt for a record

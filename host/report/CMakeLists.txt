@@ -17,5 +17,5 @@ add_custom_command(OUTPUT "${assets_cpp}"
   COMMENT "Embedding uPlot and the report page" VERBATIM)
 
 add_library(gnclab_report STATIC report.cpp page.cpp layout.cpp decimate.cpp csv_reader.cpp
-  json_reader.cpp "${assets_cpp}")
+  "${assets_cpp}")
 target_link_libraries(gnclab_report PUBLIC gnclab_common fmt::fmt)

@@ -15,7 +15,7 @@
 #include "common/json.hpp"
 #include "report/csv_reader.hpp"
 #include "report/decimate.hpp"
-#include "report/json_reader.hpp"
+#include "common/json_reader.hpp"
 #include "report/layout.hpp"
 #include "report/page.hpp"
 
@@ -28,11 +28,11 @@ Better default_better(std::string_view metric_name) {
 }
 
 RunMetrics parse_metrics_json(std::string_view text) {
-  using Type = JsonValue::Type;
-  const JsonValue doc = parse_json(text);
+  using Type = json::Value::Type;
+  const json::Value doc = json::parse(text);
   if (doc.type != Type::object) throw Error("line 1, column 1: expected an object");
-  auto text_of = [](const JsonValue* v) { return v && v->type == Type::string ? v->string : ""; };
-  auto number_of = [](const JsonValue* v) { return v && v->type == Type::number ? v->number : no_value; };
+  auto text_of = [](const json::Value* v) { return v && v->type == Type::string ? v->string : ""; };
+  auto number_of = [](const json::Value* v) { return v && v->type == Type::number ? v->number : no_value; };
   RunMetrics m;
   m.scenario_file = text_of(doc.find("scenario"));
   m.name = text_of(doc.find("name"));
@@ -40,7 +40,7 @@ RunMetrics parse_metrics_json(std::string_view text) {
   m.message = text_of(doc.find("message"));
   const double seed = number_of(doc.find("seed"));
   if (seed >= 0) m.seed = uint64_t(seed);
-  if (const JsonValue* metrics = doc.find("metrics"))
+  if (const json::Value* metrics = doc.find("metrics"))
     for (std::size_t i = 0; i < metrics->keys.size(); ++i)
       m.metrics.push_back({metrics->keys[i], number_of(metrics->items[i].find("value")),
                            text_of(metrics->items[i].find("unit"))});

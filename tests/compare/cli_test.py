@@ -109,6 +109,48 @@ def no_log_writes_metrics_only():
             fail(f"gnclab run {' '.join(extra)}: log.csv {'missing' if not extra else 'left behind'}")
 
 
+def resume_flies_only_what_is_missing():
+    """--resume keeps the runs flown with the very same setup and flies the rest: same outputs."""
+    folder = f"{OUT}/run"
+    compare(f"{SCENARIOS}/identical.toml", "-o", folder)
+    def outputs():
+        found = {}
+        for name in ("runs.csv", "summary.csv", "summary.json", "summary.md"):
+            with open(f"{folder}/{name}", "rb") as f:
+                found[name] = f.read()
+        return found
+    def log_times():
+        return {r: os.stat(f"{folder}/{r}/log.csv").st_mtime_ns for r in
+                (f"{v}/seed_{s}" for v in ("a", "b") for s in ("1", "2", "3"))}
+    before, times = outputs(), log_times()
+    shutil.rmtree(f"{folder}/b/seed_2")  # never flown
+    with open(f"{folder}/a/seed_1/metrics.json") as f:
+        metrics = json.load(f)
+    metrics["fingerprint"] = "0" * 16  # flown with another setup
+    with open(f"{folder}/a/seed_1/metrics.json", "w") as f:
+        json.dump(metrics, f)
+    r = compare(f"{SCENARIOS}/identical.toml", "--resume", "-o", folder)
+    if "kept 4 of 6 runs" not in r.stderr:
+        fail(f"--resume did not keep the 4 untouched runs:\n{r.stderr}")
+    if outputs() != before:
+        fail("runs.csv or the summaries differ after --resume")
+    after = log_times()
+    flown = {k for k in times if after[k] != times[k]}
+    if flown != {"a/seed_1", "b/seed_2"}:
+        fail(f"--resume flew {sorted(flown)}, expected a/seed_1 and b/seed_2")
+    # Another setup (a gain changed) keeps nothing; other seeds are flown, seed 2 kept.
+    with open(f"{SCENARIOS}/identical.toml") as f:
+        changed = f.read().replace('position_m = [0.2, 0.0, -0.5]', 'position_m = [0.3, 0.0, -0.5]')
+    with open(f"{OUT}/identical.toml", "w") as f:
+        f.write(changed)
+    r = compare(f"{SCENARIOS}/identical.toml", "--resume", "--seed-list", "2,9", "-o", folder)
+    if "kept 2 of 4 runs" not in r.stderr:
+        fail(f"--resume --seed-list 2,9 did not keep seed 2 of both variants alone:\n{r.stderr}")
+    r = compare(f"{OUT}/identical.toml", "--resume", "-o", folder)
+    if "kept 0 of 6 runs" not in r.stderr:
+        fail(f"--resume kept runs of another setup:\n{r.stderr}")
+
+
 def isolates_segfault_hang_and_nan():
     folder = f"{OUT}/run"
     r = compare(f"{SCENARIOS}/isolation.toml", "--jobs", "2", "--timeout", "3", "-o", folder, expect=3)

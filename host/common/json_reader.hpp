@@ -6,22 +6,22 @@
 #include <string_view>
 #include <vector>
 
-namespace gnc::report {
+namespace gnc::json {
 
-struct JsonValue {
+struct Value {
   enum class Type { null, boolean, number, string, array, object };
   Type type = Type::null;
   bool boolean = false;
   double number = 0;
   std::string string;
-  std::vector<JsonValue> items;       // array elements, or object values
+  std::vector<Value> items;       // array elements, or object values
   std::vector<std::string> keys;  // object keys, one per item
 
   // The member named `key` of an object; nullptr when absent or not an object.
-  const JsonValue* find(std::string_view key) const;
+  const Value* find(std::string_view key) const;
 };
 
 // Throws gnc::Error "line L, column C: <what was expected>".
-JsonValue parse_json(std::string_view text);
+Value parse(std::string_view text);
 
-}  // namespace gnc::report
+}  // namespace gnc::json

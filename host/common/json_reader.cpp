@@ -1,4 +1,4 @@
-#include "report/json_reader.hpp"
+#include "common/json_reader.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -6,9 +6,9 @@
 
 #include "common/error.hpp"
 
-namespace gnc::report {
+namespace gnc::json {
 
-const JsonValue* JsonValue::find(std::string_view key) const {
+const Value* Value::find(std::string_view key) const {
   if (type != Type::object) return nullptr;
   const auto it = std::find(keys.begin(), keys.end(), key);
   return it == keys.end() ? nullptr : &items[std::size_t(it - keys.begin())];
@@ -20,8 +20,8 @@ class Parser {
  public:
   explicit Parser(std::string_view text) : text_(text) {}
 
-  JsonValue document() {
-    JsonValue v = value();
+  Value document() {
+    Value v = value();
     skip_space();
     if (pos_ != text_.size()) fail("end of the document");
     return v;
@@ -52,11 +52,11 @@ class Parser {
     return true;
   }
 
-  JsonValue value() {
+  Value value() {
     skip_space();
-    JsonValue v;
+    Value v;
     if (take('{')) {
-      v.type = JsonValue::Type::object;
+      v.type = Value::Type::object;
       if (take('}')) return v;
       do {
         skip_space();
@@ -66,22 +66,22 @@ class Parser {
       } while (take(','));
       if (!take('}')) fail("',' or '}'");
     } else if (take('[')) {
-      v.type = JsonValue::Type::array;
+      v.type = Value::Type::array;
       if (take(']')) return v;
       do v.items.push_back(value());
       while (take(','));
       if (!take(']')) fail("',' or ']'");
     } else if (pos_ < text_.size() && text_[pos_] == '"') {
-      v.type = JsonValue::Type::string;
+      v.type = Value::Type::string;
       v.string = string();
     } else if (take_word("true")) {
-      v.type = JsonValue::Type::boolean;
+      v.type = Value::Type::boolean;
       v.boolean = true;
     } else if (take_word("false")) {
-      v.type = JsonValue::Type::boolean;
+      v.type = Value::Type::boolean;
     } else if (take_word("null")) {
     } else {
-      v.type = JsonValue::Type::number;
+      v.type = Value::Type::number;
       const char* begin = text_.data() + pos_;
       const auto [end, ec] = std::from_chars(begin, text_.data() + text_.size(), v.number);
       if (ec != std::errc() || *begin == '+') fail("a value");
@@ -144,6 +144,6 @@ class Parser {
 
 }  // namespace
 
-JsonValue parse_json(std::string_view text) { return Parser(text).document(); }
+Value parse(std::string_view text) { return Parser(text).document(); }
 
-}  // namespace gnc::report
+}  // namespace gnc::json
