@@ -5,4 +5,4 @@ add_library(gnclab_compare STATIC
 target_include_directories(gnclab_compare PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(gnclab_compare
   PUBLIC gnclab_run gnclab_scenario gnclab_plugin_host gnclab_common tomlplusplus::tomlplusplus
-  PRIVATE fmt::fmt)
+  PRIVATE Boost::filesystem fmt::fmt)

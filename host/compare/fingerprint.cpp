@@ -1,13 +1,14 @@
 #include "compare/fingerprint.hpp"
 
 #include <array>
+#include <boost/dll/runtime_symbol_info.hpp>
 #include <bit>
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string_view>
 
-#include "common/error.hpp"
 
 namespace gnc::compare {
 namespace {
@@ -24,38 +25,48 @@ struct Fnv1a {
   void add(double value) { add(std::bit_cast<uint64_t>(value)); }
 };
 
-// A file's content hash, each file read once per process (the executable, plugin libraries).
-uint64_t file_hash(const std::filesystem::path& file) {
-  static std::map<std::filesystem::path, uint64_t> known;
+// A file's content hash, each file read once per process (the executable, plugin libraries);
+// nullopt when it cannot be read whole.
+std::optional<uint64_t> file_hash(const std::filesystem::path& file) {
+  static std::map<std::filesystem::path, std::optional<uint64_t>> known;
   if (const auto found = known.find(file); found != known.end()) return found->second;
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(fmt::format("cannot read '{}' for the run fingerprint", file.string()));
   Fnv1a h;
   std::array<char, 1 << 16> buffer;
-  while (in.read(buffer.data(), buffer.size()) || in.gcount() > 0)
+  while (in && (in.read(buffer.data(), buffer.size()) || in.gcount() > 0))
     h.add(std::string_view(buffer.data(), std::size_t(in.gcount())));
-  return known[file] = h.hash;
+  const bool whole = in.eof() && !in.bad();
+  return known[file] = whole ? std::optional(h.hash) : std::nullopt;
 }
 
-void add_plugin(Fnv1a& h, const scenario::PluginChoice& choice) {
+bool add_plugin(Fnv1a& h, const scenario::PluginChoice& choice) {
   h.add(choice.slot);
-  if (!choice.plugin) return;
+  if (!choice.plugin) return true;
   h.add(choice.plugin->descriptor->id);
-  h.add(file_hash(choice.plugin->file));
+  if (!choice.plugin->library) return true;  // compiled in: the executable covers it
+  const std::optional<uint64_t> library = file_hash(choice.plugin->file);
+  if (library) h.add(*library);
+  return library.has_value();
 }
 
 }  // namespace
 
 std::string run_fingerprint(const Variant& variant, const Dispersion& dispersion, uint64_t seed) {
+  static const std::optional<uint64_t> executable =
+      file_hash(boost::dll::program_location().string());
+  if (!executable) return "";
   Fnv1a h;
   h.add("gnclab-run-fingerprint/1");
-  h.add(file_hash("/proc/self/exe"));
-  h.add(variant.table);
+  h.add(*executable);
   const scenario::Scenario& sc = variant.scenario;
-  add_plugin(h, sc.guidance);
-  for (const scenario::PluginChoice& n : sc.navigation) add_plugin(h, n);
-  add_plugin(h, sc.controller);
-  if (sc.recovery_controller) add_plugin(h, *sc.recovery_controller);
+  h.add(sc.file.string());
+  h.add(variant.file_text);
+  h.add(variant.name);
+  bool readable = add_plugin(h, sc.guidance);
+  for (const scenario::PluginChoice& n : sc.navigation) readable &= add_plugin(h, n);
+  readable &= add_plugin(h, sc.controller);
+  if (sc.recovery_controller) readable &= add_plugin(h, *sc.recovery_controller);
+  if (!readable) return "";
   h.add(dispersion.mass_rel);
   h.add(dispersion.inertia_rel);
   h.add(dispersion.motor_strength_rel);

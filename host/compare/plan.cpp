@@ -51,15 +51,13 @@ std::string folder_name(const std::string& name) {
 }
 
 // The scenario table with [[variant]] and [monte_carlo] removed (they belong to compare), as
-// a variant; its text with the keys in order, without the file's comments and layout.
+// a variant.
 Variant validate(std::string name, toml::table table, const ScenarioFile& file,
                  plugins::Registry& registry, bool from_variant_table) {
   table.erase("variant");
   table.erase("monte_carlo");
-  std::ostringstream text;
-  text << table;
   Variant v{std::move(name), "", scenario::scenario_from_table(table, file.path, file.text, registry),
-            from_variant_table, text.str()};
+            from_variant_table, file.text};
   v.folder = folder_name(v.name);
   return v;
 }

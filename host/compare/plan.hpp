@@ -18,7 +18,7 @@ struct Variant {
   std::string folder;            // `name` with anything but [A-Za-z0-9._-] as '_'
   scenario::Scenario scenario;   // before the per-seed draw and seed (monte_carlo.hpp)
   bool from_variant_table = false;  // a [[variant]] of its file, not a whole file
-  std::string table;             // the scenario as validated (overrides merged), as TOML text
+  std::string file_text;         // its scenario file's text, as read (the run fingerprint)
 };
 
 struct Plan {

@@ -31,6 +31,10 @@ void Progress::draw() {
   last_draw_ = Clock::now();
 }
 
+void Progress::run_kept() {
+  if (total_ > 0) --total_;
+}
+
 void Progress::run_finished(const std::string& note) {
   ++done_;
   if (terminal_) {

@@ -15,6 +15,7 @@ class Progress {
   Progress(std::size_t total, std::FILE* out);
   // One run ended; `note` (e.g. why it failed) is printed on a line of its own when not empty.
   void run_finished(const std::string& note);
+  void run_kept();  // a run not to fly (compare --resume): one fewer in the total and the ETA
   // Called while runs are going: redraws the bar's elapsed time (at most 10 times a second), or
   // prints a plain line when none was printed for 5 s (a hanging run is still visible).
   void refresh();

@@ -253,7 +253,8 @@ bool keep_earlier(const Plan& plan, RunOutcome& run) {
                                    message = string_of("message");
   const std::optional<double> end_time = number_of("end_time_s"), ticks = number_of("ticks");
   const json::Value* metrics = doc.find("metrics");
-  if (fingerprint != run.fingerprint || !outcome || !message || !end_time || !ticks || !metrics ||
+  if (run.fingerprint.empty() || fingerprint != run.fingerprint || !outcome || !message ||
+      !end_time || !ticks || !(*ticks >= 0 && *ticks <= 4294967295.0) || !metrics ||
       metrics->type != Type::object)
     return false;
   // The simulator's own outcomes repeat; a signal, timeout or interrupt may not.
@@ -262,8 +263,12 @@ bool keep_earlier(const Plan& plan, RunOutcome& run) {
   const Outcome* found = std::find_if(std::begin(simulated), std::end(simulated),
                                       [&](Outcome o) { return *outcome == outcome_name(o); });
   if (found == std::end(simulated)) return false;
-  if (plan.variants[run.variant].scenario.output.log && !fs::exists(run.folder / "log.csv"))
-    return false;
+  std::error_code error;
+  const fs::path log = run.folder / "log.csv";
+  if (plan.variants[run.variant].scenario.output.log) {
+    const auto size = fs::file_size(log, error);
+    if (error || size == 0) return false;  // an empty log: cut off before it was written
+  }
   std::vector<run::Figure> figures;
   for (std::size_t i = 0; i < metrics->items.size(); ++i) {
     const json::Value* value = metrics->items[i].find("value");
@@ -271,8 +276,9 @@ bool keep_earlier(const Plan& plan, RunOutcome& run) {
     if (!value || value->type != Type::number || !unit || unit->type != Type::string) return false;
     figures.push_back({metrics->keys[i], value->number, unit->string});
   }
+  if (!plan.variants[run.variant].scenario.output.log) fs::remove(log, error);  // --no-log now
   run.outcome = *found;
-  run.message = *message;
+  run.message = one_line(*message);  // as a fresh run's message reaches the parent
   run.end_time_s = *end_time;
   run.ticks = uint32_t(*ticks);
   run.figures = std::move(figures);
@@ -297,7 +303,7 @@ std::vector<RunOutcome> run_plan(const Plan& plan, const fs::path& output, const
   std::vector<std::size_t> to_fly;  // indices into runs
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (resume && keep_earlier(plan, runs[i])) {
-      if (progress) progress->run_finished("");
+      if (progress) progress->run_kept();
     } else {
       to_fly.push_back(i);
     }

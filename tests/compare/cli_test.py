@@ -112,6 +112,7 @@ def no_log_writes_metrics_only():
 def resume_flies_only_what_is_missing():
     """--resume keeps the runs flown with the very same setup and flies the rest: same outputs."""
     folder = f"{OUT}/run"
+    runs = [f"{v}/seed_{s}" for v in ("a", "b") for s in ("1", "2", "3")]
     compare(f"{SCENARIOS}/identical.toml", "-o", folder)
     def outputs():
         found = {}
@@ -119,10 +120,14 @@ def resume_flies_only_what_is_missing():
             with open(f"{folder}/{name}", "rb") as f:
                 found[name] = f.read()
         return found
-    def log_times():
-        return {r: os.stat(f"{folder}/{r}/log.csv").st_mtime_ns for r in
-                (f"{v}/seed_{s}" for v in ("a", "b") for s in ("1", "2", "3"))}
-    before, times = outputs(), log_times()
+    def mark_runs():  # a flown run's folder is made anew: its marker goes
+        for run in runs:
+            if os.path.isdir(f"{folder}/{run}"):
+                open(f"{folder}/{run}/kept", "w").close()
+    def flown():
+        return {run for run in runs if not os.path.exists(f"{folder}/{run}/kept")}
+    before = outputs()
+    mark_runs()
     shutil.rmtree(f"{folder}/b/seed_2")  # never flown
     with open(f"{folder}/a/seed_1/metrics.json") as f:
         metrics = json.load(f)
@@ -134,19 +139,31 @@ def resume_flies_only_what_is_missing():
         fail(f"--resume did not keep the 4 untouched runs:\n{r.stderr}")
     if outputs() != before:
         fail("runs.csv or the summaries differ after --resume")
-    after = log_times()
-    flown = {k for k in times if after[k] != times[k]}
-    if flown != {"a/seed_1", "b/seed_2"}:
-        fail(f"--resume flew {sorted(flown)}, expected a/seed_1 and b/seed_2")
-    # Another setup (a gain changed) keeps nothing; other seeds are flown, seed 2 kept.
-    with open(f"{SCENARIOS}/identical.toml") as f:
-        changed = f.read().replace('position_m = [0.2, 0.0, -0.5]', 'position_m = [0.3, 0.0, -0.5]')
-    with open(f"{OUT}/identical.toml", "w") as f:
-        f.write(changed)
+    if flown() != {"a/seed_1", "b/seed_2"}:
+        fail(f"--resume flew {sorted(flown())}, expected a/seed_1 and b/seed_2")
+    # Other seeds are flown, seed 2 of both variants kept.
+    mark_runs()
     r = compare(f"{SCENARIOS}/identical.toml", "--resume", "--seed-list", "2,9", "-o", folder)
-    if "kept 2 of 4 runs" not in r.stderr:
+    if "kept 2 of 4 runs" not in r.stderr or flown() & {"a/seed_2", "b/seed_2"}:
         fail(f"--resume --seed-list 2,9 did not keep seed 2 of both variants alone:\n{r.stderr}")
-    r = compare(f"{OUT}/identical.toml", "--resume", "-o", folder)
+    # With --no-log the runs are kept without their logs, as a --no-log compare leaves them.
+    r = compare(f"{SCENARIOS}/identical.toml", "--resume", "--no-log", "-o", folder)
+    if "kept 6 of 6 runs" not in r.stderr or any(os.path.exists(f"{folder}/{run}/log.csv") for run in runs):
+        fail(f"--resume --no-log: not every run kept, or a log left:\n{r.stderr}")
+    # A run without its log is flown again when the scenario logs; another setup keeps nothing.
+    r = compare(f"{SCENARIOS}/identical.toml", "--resume", "-o", folder)
+    if "kept 0 of 6 runs" not in r.stderr:
+        fail(f"--resume kept runs whose logs are gone:\n{r.stderr}")
+    # The same file with one value changed keeps nothing.
+    with open(f"{SCENARIOS}/identical.toml") as f:
+        original = f.read()
+    setup, other = f"{OUT}/setup.toml", f"{OUT}/other"
+    with open(setup, "w") as f:
+        f.write(original)
+    compare(setup, "-o", other)
+    with open(setup, "w") as f:
+        f.write(original.replace("position_m = [0.2, 0.0, -0.5]", "position_m = [0.3, 0.0, -0.5]"))
+    r = compare(setup, "--resume", "-o", other)
     if "kept 0 of 6 runs" not in r.stderr:
         fail(f"--resume kept runs of another setup:\n{r.stderr}")
 
