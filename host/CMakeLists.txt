@@ -1,5 +1,6 @@
 # The desktop host: simulator, plugin loader, scenario loader, runner and the gnclab CLI.
-add_library(gnclab_common STATIC common/suggest.cpp common/json.cpp common/json_reader.cpp)
+add_library(gnclab_common STATIC common/suggest.cpp common/json.cpp common/json_reader.cpp
+  common/text_file.cpp)
 target_include_directories(gnclab_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(gnclab_common PUBLIC fmt::fmt)
 

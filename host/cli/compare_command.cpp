@@ -3,13 +3,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
-#include <sstream>
 #include <optional>
 #include <thread>
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
+#include "common/text_file.hpp"
 #include "compare/interrupt.hpp"
 #include "compare/plan.hpp"
 #include "compare/runs.hpp"
@@ -125,13 +124,6 @@ CompareArgs parse_compare_args(const Args& args) {
   return a;
 }
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return std::move(text).str();
-}
-
 // The HTML report's view of the compare: every run (its log and metrics.json), the statistics
 // table, and the scenario files' text.
 report::ReportInput report_input(const compare::Plan& plan, const compare::Summary& summary,
@@ -150,7 +142,7 @@ report::ReportInput report_input(const compare::Plan& plan, const compare::Summa
   for (const compare::RunOutcome& r : runs) {
     const fs::path log = r.folder / "log.csv";
     in.runs.push_back({plan.variants[r.variant].name, r.seed, fs::exists(log) ? log : fs::path(),
-                       read_text(r.folder / "metrics.json"), compare::outcome_name(r.outcome),
+                       read_text_file(r.folder / "metrics.json").value_or(""), compare::outcome_name(r.outcome),
                        r.message});
   }
   const report::Better better[] = {report::Better::lower, report::Better::higher, report::Better::none};

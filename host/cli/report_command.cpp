@@ -1,11 +1,10 @@
 // gnclab report RUN_DIR: the HTML report of one run's output folder.
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
-#include <sstream>
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
+#include "common/text_file.hpp"
 #include "report/report.hpp"
 
 namespace gnc::cli {
@@ -25,11 +24,9 @@ drag to zoom, double-click to reset, click a legend entry to hide or show a curv
 namespace {
 
 std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw Error(fmt::format("cannot read '{}'", file.string()));
-  return text.str();
+  std::optional<std::string> text = read_text_file(file);
+  if (!text) throw Error(fmt::format("cannot read '{}'", file.string()));
+  return std::move(*text);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "common/error.hpp"
 #include "common/json.hpp"
 #include "common/json_reader.hpp"
+#include "common/text_file.hpp"
 #include "compare/fingerprint.hpp"
 
 namespace gnc::compare {
@@ -175,6 +176,17 @@ const char* outcome_name(Outcome outcome) {
   return "?";
 }
 
+namespace {
+
+// One of the simulator's own outcomes (run::RunStatus's) by its name; nullopt for the others.
+std::optional<Outcome> simulator_outcome(std::string_view name) {
+  for (const Outcome o : {Outcome::completed, Outcome::crashed, Outcome::plugin_failed, Outcome::non_finite})
+    if (name == outcome_name(o)) return o;
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::string encode_result(const run::RunResult& result) {
   std::string text = fmt::format("{}\noutcome {}\nend_time_s {}\nticks {}\nmessage {}\n",
                                  record_version, outcome_name(from_status(result.status)),
@@ -202,12 +214,9 @@ std::optional<DecodedResult> decode_result(const std::string& record) {
   if (!outcome || !end_time || !parse_number(*end_time, r.end_time_s) || !ticks ||
       !parse_number(*ticks, r.ticks) || !message)
     return std::nullopt;
-  const Outcome simulated[] = {Outcome::completed, Outcome::crashed, Outcome::plugin_failed,
-                               Outcome::non_finite};
-  const Outcome* found = std::find_if(std::begin(simulated), std::end(simulated),
-                                      [&](Outcome o) { return *outcome == outcome_name(o); });
-  if (found == std::end(simulated)) return std::nullopt;
-  r.outcome = *found;
+  const std::optional<Outcome> simulated = simulator_outcome(*outcome);
+  if (!simulated) return std::nullopt;
+  r.outcome = *simulated;
   r.message = *message;
   while (std::getline(in, line)) {
     if (line == "end") return r;
@@ -230,13 +239,11 @@ namespace {
 // An earlier compare's result for this very run, read back from its metrics.json (numbers in
 // shortest round-trip form: the same doubles). False when there is none to keep.
 bool keep_earlier(const Plan& plan, RunOutcome& run) {
-  std::ifstream in(run.folder / "metrics.json");
-  if (!in) return false;
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::optional<std::string> text = read_text_file(run.folder / "metrics.json");
+  if (!text) return false;
   json::Value doc;
   try {
-    doc = json::parse(text.str());
+    doc = json::parse(*text);
   } catch (const Error&) {
     return false;  // cut short (a killed compare): fly it again
   }
@@ -258,11 +265,8 @@ bool keep_earlier(const Plan& plan, RunOutcome& run) {
       metrics->type != Type::object)
     return false;
   // The simulator's own outcomes repeat; a signal, timeout or interrupt may not.
-  const Outcome simulated[] = {Outcome::completed, Outcome::crashed, Outcome::plugin_failed,
-                               Outcome::non_finite};
-  const Outcome* found = std::find_if(std::begin(simulated), std::end(simulated),
-                                      [&](Outcome o) { return *outcome == outcome_name(o); });
-  if (found == std::end(simulated)) return false;
+  const std::optional<Outcome> simulated = simulator_outcome(*outcome);
+  if (!simulated) return false;
   std::error_code error;
   const fs::path log = run.folder / "log.csv";
   if (plan.variants[run.variant].scenario.output.log) {
@@ -277,7 +281,7 @@ bool keep_earlier(const Plan& plan, RunOutcome& run) {
     figures.push_back({metrics->keys[i], value->number, unit->string});
   }
   if (!plan.variants[run.variant].scenario.output.log) fs::remove(log, error);  // --no-log now
-  run.outcome = *found;
+  run.outcome = *simulated;
   run.message = one_line(*message);  // as a fresh run's message reaches the parent
   run.end_time_s = *end_time;
   run.ticks = uint32_t(*ticks);
