@@ -92,6 +92,8 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
 
   const std::vector<Column> columns = log_columns(signals);
   std::vector<double> row(columns.size());
+  const uint64_t log_decimation = sc.output.log_decimation;
+  bool row_pending = false;  // this tick's row waits for the decimation (see below)
   if (log) log->begin(columns);
 
   const sim::Model model = sc.simulation.dynamics;
@@ -205,7 +207,10 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
         *r++ = on_ground;
         *r++ = double(int(out.mode));
         for (float v : signals.values) *r++ = v;
-        log->row(row.data());
+        // Decimated, the row is kept until a later tick's replaces it: the last tick flown is
+        // written at the end, so a log ends where the flight did.
+        row_pending = flight_clock.index() % log_decimation != 0;
+        if (!row_pending) log->row(row.data());
       }
       sensor_suite.clear_fresh();
       flight_clock.advance();
@@ -260,7 +265,10 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
       break;
     }
   }
-  if (log) log->end();
+  if (log) {
+    if (row_pending) log->row(row.data());
+    log->end();
+  }
   result.end_time_s = t;
   result.metrics = metrics.finish(t, result.status == RunStatus::crashed);
   result.plugin_warnings = computer.warnings();

@@ -99,7 +99,8 @@ struct Environment {
 };
 
 struct Output {
-  bool log = true;        // write the CSV log
+  bool log = true;             // write the CSV log
+  uint64_t log_decimation = 1;  // a row every N-th flight-computer tick (and the last one flown)
 };
 
 struct Scenario {

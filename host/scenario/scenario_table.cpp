@@ -223,9 +223,11 @@ FlightComputer read_flight_computer(const Section& section, double duration_s) {
 }
 
 Output read_output(const Section& section) {
-  section.check_keys({"log"}, "unknown key");
+  section.check_keys({"log", "log_decimation"}, "unknown key");
   Output output;
   output.log = section.boolean("log").value_or(output.log);
+  output.log_decimation = uint64_t(
+      section.integer("log_decimation", Range{1}).value_or(int64_t(output.log_decimation)));
   return output;
 }
 

@@ -170,28 +170,33 @@ int main(int argc, char** argv) {
   registry.add_folder(GNCLAB_BUILTIN_PLUGIN_DIR);
 
   fmt::print("gnclab benchmark (median of {} runs, one core)\n\n", repeat);
-  fmt::print("{:<52} {:>10} {:>12}\n", "scenario", "wall ms", "x real time");
+  fmt::print("{:<56} {:>10} {:>12}\n", "scenario", "wall ms", "x real time");
   double demo_wall_s = 0;
   uint32_t demo_ticks = 0;
-  const struct { const char* file; bool log; const char* label; } runs[] = {
-      {"demo/hover_waypoints.toml", true, "hover-and-waypoints demo, 60 s, CSV log on"},
-      {"demo/hover_waypoints.toml", false, "hover-and-waypoints demo, 60 s, no log"},
-      {"fidelity/stage4.toml", true, "noisy sensors, 3 estimators, estimate feedback, log on"},
-      {"representative/sim3_full_lqr_waypoints.toml", true, "Sim 3: full LQR, noisy, 2 KFs, log on"},
-      {"representative/sim3_full_lqr_waypoints.toml", false, "Sim 3: full LQR, noisy, 2 KFs, no log"},
+  // log_decimation 0: the scenario's own (every tick, as shipped).
+  const struct { const char* file; bool log; uint64_t log_decimation; const char* label; } runs[] = {
+      {"demo/hover_waypoints.toml", true, 0, "hover-and-waypoints demo, 60 s, CSV log on"},
+      {"demo/hover_waypoints.toml", false, 0, "hover-and-waypoints demo, 60 s, no log"},
+      {"fidelity/stage4.toml", true, 0, "noisy sensors, 3 estimators, estimate feedback, log on"},
+      {"fidelity/stage4.toml", false, 0, "noisy sensors, 3 estimators, estimate feedback, no log"},
+      {"representative/sim3_full_lqr_waypoints.toml", true, 0, "Sim 3: full LQR, noisy, 2 KFs, log on"},
+      {"representative/sim3_full_lqr_waypoints.toml", true, 2, "Sim 3, log_decimation = 2 (59.5 Hz log)"},
+      {"representative/sim3_full_lqr_waypoints.toml", true, 10, "Sim 3, log_decimation = 10 (11.9 Hz log)"},
+      {"representative/sim3_full_lqr_waypoints.toml", false, 0, "Sim 3: full LQR, noisy, 2 KFs, no log"},
   };
   for (const auto& r : runs) {
     if (std::string_view(r.label).find(only) == std::string_view::npos) continue;
-    const gnc::scenario::Scenario sc = load(r.file, registry);
+    gnc::scenario::Scenario sc = load(r.file, registry);
+    if (r.log_decimation) sc.output.log_decimation = r.log_decimation;
     const RunFigures f = time_run(sc, r.log, repeat);
     if (&r == &runs[0]) demo_wall_s = f.wall_s, demo_ticks = f.ticks;
-    fmt::print("{:<52} {:>10.2f} {:>12.0f}\n", r.label, f.wall_s * 1e3, sc.simulation.duration_s / f.wall_s);
+    fmt::print("{:<56} {:>10.2f} {:>12.0f}\n", r.label, f.wall_s * 1e3, sc.simulation.duration_s / f.wall_s);
   }
   if (constexpr std::string_view label = "the CSV log alone: Sim 3's rows written again";
       label.find(only) != std::string_view::npos) {
     const gnc::scenario::Scenario sim3 = load("representative/sim3_full_lqr_waypoints.toml", registry);
     const double log_s = time_log_alone(sim3, repeat);
-    fmt::print("{:<52} {:>10.2f} {:>12.0f}  (the ceiling with the log on)\n", label, log_s * 1e3,
+    fmt::print("{:<56} {:>10.2f} {:>12.0f}  (the ceiling with the log on)\n", label, log_s * 1e3,
                sim3.simulation.duration_s / log_s);
   }
 

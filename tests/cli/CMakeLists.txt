@@ -25,6 +25,8 @@ cli_error(plugin_of_wrong_kind 1 "wrong_kind\\.toml:11:[0-9]+: .*gnclab\\.waypoi
 cli_error(missing_section 1 "missing_section\\.toml:.*controller" COMMAND check ${t}/missing_section.toml)
 cli_error(zero_duration 1 "zero_duration\\.toml:5:[0-9]+: .*duration_s" COMMAND check ${t}/zero_duration.toml)
 cli_error(zero_rate 1 "zero_rate\\.toml:8:[0-9]+: .*rate_hz" COMMAND check ${t}/zero_rate.toml)
+cli_error(zero_log_decimation 1 "zero_log_decimation\\.toml:14:18: output\\.log_decimation: expected an integer >= 1, got 0"
+          COMMAND check ${t}/zero_log_decimation.toml)
 cli_error(missing_scenario_file 1 "no_such_scenario\\.toml" COMMAND run ${t}/no_such_scenario.toml)
 cli_error(missing_plugin_folder 1 "missing_plugin_folder\\.toml:2:[0-9]+: .*no_such_folder"
           COMMAND check ${t}/missing_plugin_folder.toml)

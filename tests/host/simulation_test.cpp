@@ -233,6 +233,23 @@ TEST_CASE("the same scenario and seed give a bit-identical log") {
   CHECK(text[0] == text[1]);
 }
 
+TEST_CASE("a decimated log keeps every N-th tick's row as the full log has it, and the last") {
+  gnc::plugins::Registry registry = registry_with();
+  gnc::scenario::Scenario sc = gnc::scenario::load_scenario(scenario_path("demo/hover_waypoints.toml"), registry);
+  MemoryLog full, decimated;
+  REQUIRE(gnc::run::simulate(sc, &full).status == RunStatus::completed);
+  sc.output.log_decimation = 7;
+  REQUIRE(gnc::run::simulate(sc, &decimated).status == RunStatus::completed);
+  const std::size_t ticks = full.size();
+  REQUIRE(ticks == 7141);  // 60 s at 119 Hz, both ends: 7140 is a multiple of 7, so no extra row
+  REQUIRE(decimated.size() == 1021);
+  for (std::size_t i = 0; i < decimated.size(); ++i) {
+    CHECK(decimated.at(i, "tick") == double(7 * i));
+    CHECK(decimated.at(i, "z_m") == full.at(7 * i, "z_m"));
+    CHECK(decimated.at(i, "est_theta_rad") == full.at(7 * i, "est_theta_rad"));
+  }
+}
+
 namespace {
 // 3 s from rest on the ground, flown by one of the misbehaving test controllers.
 fs::path faulty_controller_scenario(const std::string& name, const std::string& controller,
@@ -263,6 +280,17 @@ TEST_CASE("a plugin producing NaN stops the run, naming the plugin and the time"
   CHECK(r.message.find("t = 1.00") != std::string::npos);  // first tick at or after 1 s: 119/119
   CHECK(r.end_time_s == doctest::Approx(1.0));
   CHECK(log.size() == 119);  // the rows before the fault are kept
+
+  // Decimated, the last tick flown before the fault still ends the log.
+  gnc::plugins::Registry registry = registry_with({fs::path(GNCLAB_FIXTURES_DIR) / "faulty"});
+  gnc::scenario::Scenario sc = gnc::scenario::load_scenario(file, registry);
+  sc.output.log_decimation = 50;
+  MemoryLog decimated;
+  CHECK(gnc::run::simulate(sc, &decimated).status == RunStatus::non_finite);
+  REQUIRE(decimated.size() == 4);  // ticks 0, 50, 100 and 118
+  CHECK(decimated.at(2, "tick") == 100);
+  CHECK(decimated.last("tick") == 118);
+  CHECK(decimated.last("z_m") == log.last("z_m"));
 }
 
 TEST_CASE("a plugin that fails in step stops the run with its own message") {

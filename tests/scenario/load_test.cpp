@@ -89,6 +89,7 @@ gain_matrix = [[1.5, 0.0], [-0.5, 2.0]]
 
 [output]
 log = false
+log_decimation = 4
 )";
 
 // The smallest scenario: only what is required.
@@ -153,6 +154,7 @@ TEST_CASE("scenario: a complete scenario loads with every field as written") {
   CHECK(scenario.environment.mag_field_I_uT == std::array<double, 3>{20.0, 1.0, 45.0});
   CHECK(scenario.flight.rate_hz == 100.0);
   CHECK_FALSE(scenario.output.log);
+  CHECK(scenario.output.log_decimation == 4);
   REQUIRE(scenario.plugin_folders.size() == 1);
   CHECK(scenario.plugin_folders[0] == scenario_folder() / "my_plugins");
 
@@ -210,6 +212,7 @@ TEST_CASE("scenario: a minimal scenario takes every documented default") {
   CHECK(scenario.flight.rate_hz == 119.0);
   CHECK(scenario.environment.mag_field_I_uT == std::array<double, 3>{21.0, 0.0, 43.0});
   CHECK(scenario.output.log);
+  CHECK(scenario.output.log_decimation == 1);
   CHECK(scenario.plugin_folders.empty());
   CHECK(scenario.navigation.empty());
 }
