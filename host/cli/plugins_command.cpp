@@ -58,7 +58,12 @@ std::string default_text(const gnc_param_spec& p, bool as_json) {
 std::string range_text(const gnc_param_spec& p) {
   if (p.type == GNC_PARAM_BOOL) return "";
   if (p.type == GNC_PARAM_STRING) return p.choices ? fmt::format("one of {}", p.choices) : "";
-  auto bound = [](double v) { return std::isinf(v) ? std::string(v < 0 ? "-inf" : "inf") : fmt::format("{}", v); };
+  // A bound a plugin wrote as a float (its float pi) reads as that float, not as the double
+  // carrying it (3.1415927, not 3.1415927410125732).
+  auto bound = [](double v) {
+    if (std::isinf(v)) return std::string(v < 0 ? "-inf" : "inf");
+    return double(float(v)) == v ? fmt::format("{}", float(v)) : fmt::format("{}", v);
+  };
   return fmt::format("[{}, {}]", bound(p.min_value), bound(p.max_value));
 }
 

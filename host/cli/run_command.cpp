@@ -102,8 +102,10 @@ void print_metrics(const run::RunResult& result) {
   const std::vector<run::Figure> figs = run::figures(result.metrics);
   std::size_t width = 0;
   for (const run::Figure& f : figs) width = std::max(width, f.name.size());
-  for (const run::Figure& f : figs)
-    fmt::print("  {:<{}}  {:>12.6g} {}\n", f.name, width, f.value, f.unit);
+  for (const run::Figure& f : figs) {
+    if (run::never_happened(f)) fmt::print("  {:<{}}  {:>12}\n", f.name, width, "never");
+    else fmt::print("  {:<{}}  {:>12.6g} {}\n", f.name, width, f.value, f.unit);
+  }
 }
 
 void write_metrics_json(const fs::path& file, const scenario::Scenario& sc,

@@ -156,10 +156,9 @@ Better figure_better(const std::string& name) {
 }
 
 double comparable(const run::Figure& figure) {
-  if (figure.value >= 0) return figure.value;
-  if (figure.name.ends_with("_settling_time")) return std::numeric_limits<double>::infinity();
-  if (figure_better(figure.name) == Better::none) return nan;
-  return figure.value;
+  if (!run::never_happened(figure)) return figure.value;
+  // Never settled ranks last; an event that never happened is left out of its statistics.
+  return figure.name.ends_with("_settling_time") ? std::numeric_limits<double>::infinity() : nan;
 }
 
 Summary summarize(const std::vector<std::string>& variant_names, const std::vector<RunOutcome>& runs) {

@@ -161,4 +161,9 @@ std::vector<Figure> figures(const Metrics& m) {
   return f;
 }
 
+bool never_happened(const Figure& figure) {
+  return figure.value < 0 && (figure.name.ends_with("_settling_time") ||
+                              figure.name == "recovery_entered" || figure.name == "shutdown");
+}
+
 }  // namespace gnc::run

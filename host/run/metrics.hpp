@@ -45,6 +45,8 @@ struct Figure {
   std::string unit;
 };
 std::vector<Figure> figures(const Metrics& m);
+// A settling time or supervisor event time whose -1 says it never happened (not a time).
+bool never_happened(const Figure& figure);
 
 class MetricsAccumulator {
  public:

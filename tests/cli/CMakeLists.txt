@@ -81,3 +81,13 @@ set_tests_properties(cli.plugins_lists_builtins PROPERTIES ENVIRONMENT "GNC_PLUG
 add_test(NAME cli.plugins_json COMMAND sh -c "\"$0\" plugins --json | python3 -c 'import json,sys; d=json.load(sys.stdin); ids=[p[\"id\"] for p in d]; assert \"gnclab.waypoint\" in ids and all(p[\"parameters\"] is not None for p in d), ids'"
   $<TARGET_FILE:gnclab>)
 set_tests_properties(cli.plugins_json PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH=")
+
+# The run's metrics table: events and settling that never happened read "never", not -1.
+add_test(NAME cli.run_table_never COMMAND $<TARGET_FILE:gnclab> run scenarios/demo/hover_waypoints.toml
+         --no-log -o "${CMAKE_CURRENT_BINARY_DIR}/run_table_never" WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+set_tests_properties(cli.run_table_never PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH="
+  PASS_REGULAR_EXPRESSION "z_settling_time +[0-9.]+ s\n.*recovery_entered +never\n.*shutdown +never\n")
+add_test(NAME cli.run_table_events COMMAND $<TARGET_FILE:gnclab> run scenarios/faults/faulty_esc_free_flight.toml
+         --no-log -o "${CMAKE_CURRENT_BINARY_DIR}/run_table_events" WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+set_tests_properties(cli.run_table_events PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH="
+  PASS_REGULAR_EXPRESSION "x_settling_time +never\n.*recovery_entered +16\\.[0-9]+ s\n.*shutdown +16\\.[0-9]+ s\n")
