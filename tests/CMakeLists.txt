@@ -10,6 +10,7 @@ function(gnc_add_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBS")
   add_executable(${name} ${arg_SOURCES})
   target_link_libraries(${name} PRIVATE gnclab_doctest_main ${arg_LIBS})
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests")  # scratch.hpp
   doctest_discover_tests(${name} WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
     PROPERTIES ENVIRONMENT "GNCLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};GNCLAB_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endfunction()

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "common/error.hpp"
 #include "compare/plan.hpp"
 #include "run/simulation.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using namespace gnc::compare;
@@ -27,11 +27,9 @@ plugin = "gnclab.pid_cascaded"
 )";
 
 fs::path write(const std::string& name, const std::string& text) {
-  const fs::path folder =
-      fs::temp_directory_path() / ("gnclab_compare_plan_test_" + std::to_string(::getpid()));
-  fs::create_directories(folder);
-  std::ofstream(folder / name) << text;
-  return folder / name;
+  const fs::path file = gnc::test::scratch_file(name);
+  std::ofstream(file) << text;
+  return file;
 }
 
 // The plan points into the registry's loaded plugins: it must outlive every plan.

@@ -5,13 +5,13 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "common/error.hpp"
 #include "firmware/generator.hpp"
 #include "firmware/static_catalog.hpp"
 #include "plugins/registry.hpp"
 #include "scenario/scenario.hpp"
+#include "scratch.hpp"
 #include "test_plugins.hpp"
 
 using namespace gnc;
@@ -88,10 +88,9 @@ plugin = "gnclab.go_to_point"
 [controller]
 plugin = "gnclab.pid_cascaded"
 )";
-  const auto file = std::filesystem::temp_directory_path() / fmt::format("gnclab_esc_{}.toml", ::getpid());
+  const auto file = gnc::test::scratch_file("esc.toml");
   std::ofstream(file) << text;
   const scenario::Scenario sc = scenario::load_scenario(file, registry);
-  std::filesystem::remove(file);
   CHECK(sc.esc.grams_per_command[3] == 404.0f);
   const std::string& src = firmware::generate_image(sc).registry_source;
   const std::string expected = fmt::format(

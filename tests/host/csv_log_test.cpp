@@ -7,9 +7,9 @@
 #include <random>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "run/csv_log.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 
@@ -24,8 +24,7 @@ std::string reference_text(Number x) {
 }  // namespace
 
 TEST_CASE("the CSV log's rows, across its buffer's flushes: each number as std::to_chars writes it") {
-  const fs::path file = fs::temp_directory_path() /
-                        ("gnclab_test_" + std::to_string(::getpid()) + "_csv_log.csv");
+  const fs::path file = gnc::test::scratch_file("csv_log.csv");
   using enum gnc::run::Number;
   const std::vector<gnc::run::Column> columns = {
       {"t_s", float64}, {"tick", integer}, {"held_m", float32}, {"noisy_m", float32}, {"x_m", float64}};

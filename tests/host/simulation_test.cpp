@@ -6,10 +6,10 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <unistd.h>
 
 #include "common/error.hpp"
 #include "run/simulation.hpp"
+#include "scratch.hpp"
 #include "sim/rotation.hpp"
 
 namespace fs = std::filesystem;
@@ -51,11 +51,7 @@ fs::path scenario_path(const std::string& relative) {
   return fs::path(GNCLAB_SOURCE_DIR) / "scenarios" / relative;
 }
 
-// A file of this test process in the temporary folder: two builds testing at once, or ctest's
-// parallel processes, never share one.
-fs::path scratch_file(const std::string& name) {
-  return fs::temp_directory_path() / ("gnclab_test_" + std::to_string(::getpid()) + "_" + name);
-}
+using gnc::test::scratch_file;
 
 // A scenario written to a temporary file (for cases the shipped scenarios do not cover).
 fs::path write_scenario(const std::string& name, const std::string& text) {

@@ -2,32 +2,15 @@
 
 #include <doctest/doctest.h>
 #include <fstream>
-#include <unistd.h>
 
 #include "common/error.hpp"
 #include "scenario/scenario.hpp"
+#include "scratch.hpp"
 #include "test_plugins.hpp"
 
 namespace gnc::test {
-namespace {
 
-struct Folder {
-  // One folder per process: ctest runs test cases in parallel processes.
-  std::filesystem::path path = std::filesystem::temp_directory_path() /
-                               ("gnclab-test-scenario-" + std::to_string(getpid()));
-  Folder() { std::filesystem::create_directories(path); }
-  ~Folder() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path, ignored);
-  }
-};
-
-}  // namespace
-
-const std::filesystem::path& scenario_folder() {
-  static const Folder folder;
-  return folder.path;
-}
+const std::filesystem::path& scenario_folder() { return scratch_folder(); }
 
 std::filesystem::path write_scenario(std::string_view text, const std::string& name) {
   const std::filesystem::path file = scenario_folder() / name;
