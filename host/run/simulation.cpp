@@ -110,10 +110,12 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   sim::MotorNoise motor_noise(sc.actuators.motor_noise, seed);
   std::array<double, 4> motor_noise_N{};  // process noise, redrawn on each physics step
   const bool motor_process_noise = !sc.actuators.motor_noise.ideal;
-  // Only a noisy motor is kept from pulling below zero: the ideal actuator of the verification
-  // cases may command negative thrust deviations.
+  // Only a spinning motor is noisy: one stopped (motors off, shut down, lost) gives no thrust at
+  // all. Only a noisy motor is kept from pulling below zero: the ideal actuator of the
+  // verification cases may command negative thrust deviations.
   auto add_noise = [&](std::array<double, 4>& thrust) {
-    for (int i = 0; i < 4; ++i) thrust[i] = std::max(0.0, thrust[i] + motor_noise_N[i]);
+    for (int i = 0; i < 4; ++i)
+      if (thrust[i] > 0) thrust[i] = std::max(0.0, thrust[i] + motor_noise_N[i]);
   };
   sim::Wind wind(sc.environment.wind, seed);
   Eigen::Vector3d wind_I_m_s = sc.environment.wind.steady_I_m_s;
@@ -175,6 +177,15 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
       if (plant_differs && sc.actuators.saturation)
         for (int i = 0; i < 4; ++i) motor_command_N[i] = std::min(motor_command_N[i], vehicle.max_thrust_N[i]);
       motors.advance(motor_command_N, 0.0);  // without lag the motors follow at once
+      // Only this command can have moved the motors since the top of the loop (same t, same
+      // noise): the rotor wrench held over the coming step, and logged below, follows it.
+      if (!same_bits(motors.thrust_N(), motors_felt_N)) {
+        thrust_N = sim::faulty_thrust(sc.faults, t, motors.thrust_N());
+        if (motor_process_noise) add_noise(thrust_N);
+        const Eigen::Vector3d external_force_I_N = u.external_force_I_N;
+        u = sim::wrench_from_motors(vehicle, thrust_N);
+        u.external_force_I_N = external_force_I_N;
+      }
       airspeed_m_s = (v_I - sc.environment.wind.steady_I_m_s).norm();
       if (out.mode != flight::Mode::calibrating)
         metrics.add(t, flight_period_s, truth, out.estimate, out.reference, out.command,
@@ -227,15 +238,7 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
     const double dt = t_next - t;
 
     // Everything above is held over the step (zero-order hold), the motors' thrust including
-    // this tick's command when they have no lag. Only that command can have moved them since
-    // the top of the loop (same t, same noise): otherwise the rotor wrench there still holds.
-    if (!same_bits(motors.thrust_N(), motors_felt_N)) {
-      thrust_N = sim::faulty_thrust(sc.faults, t, motors.thrust_N());
-      if (motor_process_noise) add_noise(thrust_N);
-      const Eigen::Vector3d external_force_I_N = u.external_force_I_N;
-      u = sim::wrench_from_motors(vehicle, thrust_N);
-      u.external_force_I_N = external_force_I_N;
-    }
+    // this tick's command when they have no lag.
     x = sim::rk4_step(model, vehicle, x, u, dt, trig_carry);
     motors.advance(motor_command_N, dt);
     if (physics_step) {

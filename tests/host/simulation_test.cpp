@@ -392,6 +392,32 @@ TEST_CASE("supervisor: the faulty-ESC free flight passes through recovery to shu
   CHECK(tilt_at_shutdown < 22.0);
 }
 
+TEST_CASE("the log's motor thrust is what the airframe feels from that tick on: the same tick's command") {
+  MemoryLog log;  // Sim 1: no motor lag, no noise, no saturation reached
+  REQUIRE(fly(scenario_path("representative/sim1_pitch_pulses.toml"), &log).status == RunStatus::completed);
+  int moving_ticks = 0;
+  for (std::size_t i = 1; i < log.size(); ++i)
+    for (const char* m : {"motor1", "motor2", "motor3", "motor4"}) {
+      const std::string felt = std::string(m) + "_N", cmd = std::string(m) + "_cmd_N";
+      CHECK(log.at(i, felt) == doctest::Approx(log.at(i, cmd)).epsilon(1e-6));
+      moving_ticks += log.at(i, cmd) != log.at(i - 1, cmd);
+    }
+  CHECK(moving_ticks > 1000);  // the commands do change from tick to tick
+}
+
+TEST_CASE("noisy motors that are off give no thrust: the vehicle sits still through calibration") {
+  MemoryLog log;  // stage 3: sensor and motor process noise, 5 s calibration on the ground
+  REQUIRE(fly(scenario_path("fidelity/stage3.toml"), &log).status == RunStatus::completed);
+  std::size_t calibrating = 0;
+  for (; log.at(calibrating, "mode") == 0; ++calibrating) {
+    for (const char* m : {"motor1_N", "motor2_N", "motor3_N", "motor4_N"}) CHECK(log.at(calibrating, m) == 0.0);
+    for (const char* x : {"x_m", "y_m", "z_m", "psi_rad", "r_rad_s"}) CHECK(log.at(calibrating, x) == 0.0);
+  }
+  CHECK(calibrating == 595);  // 5 s at 119 Hz
+  // In flight the same motors are noisy: their thrust is not the command.
+  CHECK(log.at(calibrating + 200, "motor1_N") != log.at(calibrating + 200, "motor1_cmd_N"));
+}
+
 TEST_CASE("Sim 1: pitch follows the +-5 deg pulses and height stays within 1 m +- 2 cm") {
   MemoryLog log;
   const gnc::run::RunResult r = fly(scenario_path("representative/sim1_pitch_pulses.toml"), &log);
