@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fmt/format.h>
+#include <limits>
 #include <memory>
 #include <numbers>
 
@@ -102,14 +103,17 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   const double duration_s = sc.simulation.duration_s;
 
   sim::SampleClock physics(sc.simulation.physics_rate_hz), flight_clock(sc.flight.rate_hz);
+  sim::SampleClock motor_noise_clock(sc.actuators.motor_noise.rate_hz);
   const uint64_t seed = sc.simulation.seed;
   const sim::EnvironmentConfig& atmosphere = sc.environment.atmosphere;
   sim::SensorSuite sensor_suite({sc.sensors.imu_hz, sc.sensors.mag_hz, sc.sensors.baro_hz,
                                  sc.sensors.range_hz, sc.sensors.flow_hz},
                                 sc.sensor_models, atmosphere, seed, sc.faults);
   sim::MotorNoise motor_noise(sc.actuators.motor_noise, seed);
-  std::array<double, 4> motor_noise_N{};  // process noise, redrawn on each physics step
+  std::array<double, 4> motor_noise_N{};  // process noise, redrawn on its own clock
   const bool motor_process_noise = !sc.actuators.motor_noise.ideal;
+  // Ideal motors draw nothing: their clock never ends a step.
+  const double never_s = std::numeric_limits<double>::infinity();
   // Only a spinning motor is noisy: one stopped (motors off, shut down, lost) gives no thrust at
   // all. Only a noisy motor is kept from pulling below zero: the ideal actuator of the
   // verification cases may command negative thrust deviations.
@@ -139,6 +143,13 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   };
 
   while (true) {
+    // Process noise: drawn at each instant of its own clock (every step ends at one), held
+    // until the next, so the integrator's step does not change the disturbance.
+    if (motor_process_noise && motor_noise_clock.due(t)) {
+      const std::array<double, 4> noisy = motor_noise.apply(motors.thrust_N());
+      for (int i = 0; i < 4; ++i) motor_noise_N[i] = noisy[i] - motors.thrust_N()[i];
+      motor_noise_clock.advance();
+    }
     // What the airframe feels now: the motors' thrust with faults and process noise, the rotor
     // wrench, drag in the wind and, in the dynamic environment, gravity's change with height.
     const std::array<double, 4> motors_felt_N = motors.thrust_N();
@@ -234,7 +245,9 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
     bool physics_step = false;
     while (physics.next_s() <= t + sim::simultaneous_s) physics.advance(), physics_step = true;
     const double t_next = std::min({physics.next_s(), flight_clock.next_s(),
-                                    sensor_suite.next_sample_s(), duration_s});
+                                    sensor_suite.next_sample_s(),
+                                    motor_process_noise ? motor_noise_clock.next_s() : never_s,
+                                    duration_s});
     const double dt = t_next - t;
 
     // Everything above is held over the step (zero-order hold), the motors' thrust including
@@ -242,11 +255,7 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
     x = sim::rk4_step(model, vehicle, x, u, dt, trig_carry);
     motors.advance(motor_command_N, dt);
     if (physics_step) {
-      // Process noise and wind evolve on the physics grid, whatever other events fall between.
-      if (motor_process_noise) {
-        const std::array<double, 4> noisy = motor_noise.apply(motors.thrust_N());
-        for (int i = 0; i < 4; ++i) motor_noise_N[i] = noisy[i] - motors.thrust_N()[i];
-      }
+      // The wind evolves on the physics grid, whatever other events fall between.
       wind_I_m_s = wind.step(1 / sc.simulation.physics_rate_hz, std::max(0.0, -x[sim::Z]), airspeed_m_s) +
                    sim::gust_wind_m_s(sc.faults, t);
     }

@@ -54,7 +54,8 @@ sim::State read_initial(const Section& section) {
 }
 
 void read_actuators(const Section& section, Actuators& actuators) {
-  section.check_keys({"saturation", "motor_time_constant_s", "motor_noise", "motor_noise_std_N"},
+  section.check_keys({"saturation", "motor_time_constant_s", "motor_noise", "motor_noise_std_N",
+                      "motor_noise_rate_hz"},
                      "unknown key");
   actuators.saturation = section.boolean("saturation").value_or(actuators.saturation);
   actuators.motor_time_constant_s = section.number("motor_time_constant_s", non_negative)
@@ -62,6 +63,7 @@ void read_actuators(const Section& section, Actuators& actuators) {
   if (auto noise = section.choice("motor_noise", {"ideal", "noisy"}))
     actuators.motor_noise.ideal = *noise == "ideal";
   if (auto v = section.number("motor_noise_std_N", non_negative)) actuators.motor_noise.thrust_std_N = *v;
+  if (auto v = section.number("motor_noise_rate_hz", positive)) actuators.motor_noise.rate_hz = *v;
 }
 
 // Reads an optional number into `target`.

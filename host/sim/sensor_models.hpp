@@ -174,6 +174,9 @@ struct MotorNoiseConfig {
   // White thrust noise per motor and draw. The thesis gives no value; 0.02 N (2 gf) is an
   // assumption, 1.4 % of the quad's per-motor hover thrust (5.768 N / 4).
   double thrust_std_N = 0.02;
+  // Draws per second, each held until the next: the disturbance's bandwidth, a property of the
+  // motors, kept apart from the integrator's step so that physics_rate_hz does not change it.
+  double rate_hz = 1000;
 };
 
 class MotorNoise {

@@ -418,6 +418,46 @@ TEST_CASE("noisy motors that are off give no thrust: the vehicle sits still thro
   CHECK(log.at(calibrating + 200, "motor1_N") != log.at(calibrating + 200, "motor1_cmd_N"));
 }
 
+TEST_CASE("motor process noise disturbs the same whatever the integrator's step (physics_rate_hz)") {
+  auto roll_std_deg = [](double physics_rate_hz) {
+    const fs::path file = write_scenario(fmt::format("motor_noise_{}", physics_rate_hz), fmt::format(R"(
+[vehicle]
+preset = "thesis-quad"
+[simulation]
+duration_s = 20.0
+physics_rate_hz = {}
+seed = 5
+[initial]
+position_m = [0.0, 0.0, -1.0]
+[actuators]
+motor_noise = "noisy"
+motor_noise_std_N = 0.2
+[flight_computer]
+calibration_s = 0.0
+[guidance]
+plugin = "gnclab.go_to_point"
+position_m = [0.0, 0.0, -1.0]
+[controller]
+plugin = "gnclab.pid_cascaded"
+)", physics_rate_hz));
+    MemoryLog log;
+    REQUIRE(fly(file, &log).status == RunStatus::completed);
+    double sum = 0, sum_sq = 0;
+    const std::size_t first = 5 * 119;
+    for (std::size_t i = first; i < log.size(); ++i) {
+      const double phi_deg = log.at(i, "phi_rad") * 180 / 3.141592653589793;
+      sum += phi_deg, sum_sq += phi_deg * phi_deg;
+    }
+    const double n = double(log.size() - first);
+    return std::sqrt(sum_sq / n - (sum / n) * (sum / n));
+  };
+  const double at_250 = roll_std_deg(250), at_1k = roll_std_deg(1000), at_4k = roll_std_deg(4000);
+  CHECK(at_1k > 0.3);  // the noise does disturb the hover
+  // The same draws at the same instants: the integrator's step leaves only its own error.
+  CHECK(at_250 == doctest::Approx(at_1k).epsilon(0.01));
+  CHECK(at_4k == doctest::Approx(at_1k).epsilon(0.01));
+}
+
 TEST_CASE("Sim 1: pitch follows the +-5 deg pulses and height stays within 1 m +- 2 cm") {
   MemoryLog log;
   const gnc::run::RunResult r = fly(scenario_path("representative/sim1_pitch_pulses.toml"), &log);

@@ -44,6 +44,7 @@ body_rates_rad_s = [0.01, 0.02, 0.03]
 [actuators]
 saturation = false
 motor_time_constant_s = 0.02
+motor_noise_rate_hz = 500.0
 
 [sensors.imu]
 rate_hz = 238.0
@@ -146,6 +147,7 @@ TEST_CASE("scenario: a complete scenario loads with every field as written") {
 
   CHECK_FALSE(scenario.actuators.saturation);
   CHECK(scenario.actuators.motor_time_constant_s == 0.02);
+  CHECK(scenario.actuators.motor_noise.rate_hz == 500.0);
   CHECK(scenario.sensors.imu_hz == 238.0);
   CHECK(scenario.sensors.mag_hz == 119.0);
   CHECK(scenario.sensors.baro_hz == 75.0);
@@ -161,7 +163,7 @@ TEST_CASE("scenario: a complete scenario loads with every field as written") {
   const PluginChoice& guidance = scenario.guidance;
   CHECK(std::string(guidance.plugin->descriptor->id) == "test.waypoint");
   CHECK(guidance.slot == "guidance");
-  CHECK(guidance.source.line == 50);  // plugin = "test.waypoint"
+  CHECK(guidance.source.line == 51);  // plugin = "test.waypoint"
   CHECK(guidance.source.column == 1);
   REQUIRE(guidance.params.size() == 5);
   CHECK(guidance.params[0].number == 0.3);
@@ -203,6 +205,7 @@ TEST_CASE("scenario: a minimal scenario takes every documented default") {
   CHECK(scenario.initial_state == sim::State::Zero());
   CHECK(scenario.actuators.saturation);
   CHECK(scenario.actuators.motor_time_constant_s == 0.0);
+  CHECK(scenario.actuators.motor_noise.rate_hz == 1000.0);
   // The thesis's sensor and flight-computer rates (digest section 5).
   CHECK(scenario.sensors.imu_hz == 119.0);
   CHECK(scenario.sensors.mag_hz == 119.0);
