@@ -1,5 +1,7 @@
 #include "sim/dynamics.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace gnc::sim {
@@ -8,9 +10,12 @@ EulerTrig euler_trig(const State& x) { return euler_trig(x[PHI], x[THETA], x[PSI
 
 namespace {
 
-// Digest section 3. Off-diagonal inertia terms are ignored, as in the thesis model.
-State nonlinear_derivative(const Vehicle& vehicle, const State& x, const EulerTrig& trig,
-                           const Wrench& u) {
+// Digest section 3; with products of inertia (a full matrix in the scenario) Euler's equations
+// in their general form, omega_dot = I^-1 (tau - omega x I omega), which on principal axes
+// (the thesis's model and both presets) is the digest's per-axis form. `principal_axes` is
+// the vehicle's, worked out once per step rather than per stage.
+State nonlinear_derivative(const Vehicle& vehicle, bool principal_axes, const State& x,
+                           const EulerTrig& trig, const Wrench& u) {
   const double sphi = trig.s[0], cphi = trig.c[0];
   const double stheta = trig.s[1], ctheta = trig.c[1];
   const double spsi = trig.s[2], cpsi = trig.c[2];
@@ -29,9 +34,16 @@ State nonlinear_derivative(const Vehicle& vehicle, const State& x, const EulerTr
   dx[VY] = -thrust_per_mass_m_s2 * (cphi * spsi * stheta - cpsi * sphi);
   dx[VZ] = vehicle.gravity_m_s2 - thrust_per_mass_m_s2 * cphi * ctheta;
   dx.segment<3>(VX) += u.external_force_I_N / vehicle.mass_kg;
-  dx[P] = (u.moment_B_N_m[0] + (Iyy - Izz) * q * r) / Ixx;
-  dx[Q] = (u.moment_B_N_m[1] + (Izz - Ixx) * p * r) / Iyy;
-  dx[R] = (u.moment_B_N_m[2] + (Ixx - Iyy) * p * q) / Izz;
+  if (principal_axes) {
+    dx[P] = (u.moment_B_N_m[0] + (Iyy - Izz) * q * r) / Ixx;
+    dx[Q] = (u.moment_B_N_m[1] + (Izz - Ixx) * p * r) / Iyy;
+    dx[R] = (u.moment_B_N_m[2] + (Ixx - Iyy) * p * q) / Izz;
+  } else {
+    const Eigen::Vector3d omega_B_rad_s = x.segment<3>(P);
+    const Eigen::Vector3d H_B = vehicle.inertia_kg_m2 * omega_B_rad_s;
+    dx.segment<3>(P) =
+        vehicle.inertia_kg_m2.llt().solve(u.moment_B_N_m - omega_B_rad_s.cross(H_B));
+  }
   return dx;
 }
 
@@ -46,7 +58,11 @@ State linear_derivative(const Vehicle& vehicle, const State& x, const Wrench& u)
   dx[VY] = g * x[PHI];
   dx[VZ] = -(u.thrust_N - vehicle.hover_thrust_N()) / vehicle.mass_kg;
   dx.segment<3>(VX) += u.external_force_I_N / vehicle.mass_kg;  // already a deviation: 0 at trim
-  dx.segment<3>(P) = u.moment_B_N_m.cwiseQuotient(vehicle.inertia_kg_m2.diagonal());
+  // At hover omega = 0: no gyroscopic term, omega_dot = I^-1 tau.
+  if (vehicle.principal_axes())
+    dx.segment<3>(P) = u.moment_B_N_m.cwiseQuotient(vehicle.inertia_kg_m2.diagonal());
+  else
+    dx.segment<3>(P) = vehicle.inertia_kg_m2.llt().solve(u.moment_B_N_m);
   return dx;
 }
 
@@ -63,11 +79,12 @@ State rk4(const Derivative& f, const State& x, double dt_s) {
 // plus a small increment (see shifted()).
 State rk4_nonlinear(const Vehicle& vehicle, const State& x, const EulerTrig& trig,
                     const Wrench& u, double dt_s) {
+  const bool principal = vehicle.principal_axes();
   auto stage = [&](double h, const State& k) {
     const Eigen::Vector3d d = h * k.segment<3>(PHI);
-    return nonlinear_derivative(vehicle, x + h * k, shifted(trig, d.data()), u);
+    return nonlinear_derivative(vehicle, principal, x + h * k, shifted(trig, d.data()), u);
   };
-  const State k1 = nonlinear_derivative(vehicle, x, trig, u);
+  const State k1 = nonlinear_derivative(vehicle, principal, x, trig, u);
   const State k2 = stage(0.5 * dt_s, k1);
   const State k3 = stage(0.5 * dt_s, k2);
   const State k4 = stage(dt_s, k3);
@@ -82,8 +99,9 @@ State state_derivative(Model model, const Vehicle& vehicle, const State& x, cons
 
 State state_derivative(Model model, const Vehicle& vehicle, const State& x,
                        const EulerTrig& trig, const Wrench& u) {
-  return model == Model::linear ? linear_derivative(vehicle, x, u)
-                                : nonlinear_derivative(vehicle, x, trig, u);
+  return model == Model::linear
+             ? linear_derivative(vehicle, x, u)
+             : nonlinear_derivative(vehicle, vehicle.principal_axes(), x, trig, u);
 }
 
 const EulerTrig& TrigCarry::of(const State& x) {

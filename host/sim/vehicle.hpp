@@ -22,6 +22,11 @@ struct Vehicle {
   double idle_thrust_N = 0;              // per-motor floor while armed
 
   double hover_thrust_N() const { return mass_kg * gravity_m_s2; }
+  // No products of inertia: the body axes are principal axes.
+  bool principal_axes() const {
+    const Eigen::Matrix3d& I = inertia_kg_m2;
+    return I(0, 1) == 0 && I(0, 2) == 0 && I(1, 0) == 0 && I(1, 2) == 0 && I(2, 0) == 0 && I(2, 1) == 0;
+  }
 };
 
 // Presets from the thesis digest (section 4), with the choices the digest leaves open

@@ -144,6 +144,38 @@ TEST_CASE("sim/dynamics: gyroscopic coupling follows Euler's equations") {
   CHECK(state_derivative(Model::linear, quad, x, wrench(quad.hover_thrust_N()))[P] == 0.0);
 }
 
+TEST_CASE("sim/dynamics: products of inertia enter Euler's equations; a free tumble keeps H and energy") {
+  Vehicle body = thesis_quad();
+  body.inertia_kg_m2(0, 1) = body.inertia_kg_m2(1, 0) = 4e-4;  // positive definite still
+  body.inertia_kg_m2(0, 2) = body.inertia_kg_m2(2, 0) = -2e-4;
+  REQUIRE_FALSE(body.principal_axes());
+  const Eigen::Matrix3d& inertia = body.inertia_kg_m2;
+  State x = State::Zero();
+  x.segment<3>(P) << 0.7, -1.3, 0.9;
+  const Eigen::Vector3d omega0 = x.segment<3>(P);
+  const Eigen::Vector3d tau(1e-3, -2e-3, 5e-4);
+  const Eigen::Vector3d omega_dot = state_derivative(Model::nonlinear, body, x, wrench(0, tau.x(), tau.y(), tau.z()))
+                                        .segment<3>(P);
+  const Eigen::Vector3d expected = inertia.inverse() * (tau - omega0.cross(inertia * omega0));
+  CHECK((omega_dot - expected).cwiseAbs().maxCoeff() < 1e-12);
+  // The linear model's hover response to a moment: I^-1 tau, the coupling included.
+  const Eigen::Vector3d linear_omega_dot =
+      state_derivative(Model::linear, body, State::Zero(), wrench(body.hover_thrust_N(), tau.x(), tau.y(), tau.z()))
+          .segment<3>(P);
+  CHECK((linear_omega_dot - inertia.inverse() * tau).cwiseAbs().maxCoeff() < 1e-12);
+
+  // Torque-free for 2 s: the inertial angular momentum R_IB I omega and the energy stay put
+  // while omega itself wanders (it would not on a principal axis).
+  auto momentum_I = [&](const State& s) {
+    return Eigen::Vector3d(rotation_BI(s[PHI], s[THETA], s[PSI]).transpose() * (inertia * s.segment<3>(P)));
+  };
+  auto energy = [&](const State& s) { return 0.5 * s.segment<3>(P).dot(inertia * s.segment<3>(P)); };
+  const State end = fly_open_loop(Model::nonlinear, body, wrench(0), 2.0, physics_dt_s, x);
+  CHECK((momentum_I(end) - momentum_I(x)).norm() < 1e-9 * momentum_I(x).norm());
+  CHECK(energy(end) == doctest::Approx(energy(x)).epsilon(1e-9));
+  CHECK((end.segment<3>(P) - omega0).norm() > 0.1);
+}
+
 // Thesis chapter 6 open-loop verification, at 1 kHz. Every case below has a polynomial
 // solution of degree <= 4, which RK4 integrates exactly, so only rounding separates the result
 // from the closed form: 1e4 steps * 1e-16 relative each, hence a 1e-9 relative tolerance.
