@@ -12,6 +12,7 @@
 #include "common/error.hpp"
 #include "run/flight_computer.hpp"
 #include "sim/actuators.hpp"
+#include "sim/environment.hpp"
 #include "sim/ground.hpp"
 #include "sim/ideal_sensors.hpp"
 #include "sim/rotation.hpp"
@@ -121,6 +122,21 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
     for (int i = 0; i < 4; ++i)
       if (thrust[i] > 0) thrust[i] = std::max(0.0, thrust[i] + motor_noise_N[i]);
   };
+  // Rotor thrust and drag scale with the air's density, relative to the air the thrust map and
+  // max_thrust_N describe (ISA sea level, 1.225 kg/m^3). Held at the flight rate, as the
+  // airspeed: it changes by 1e-4 per metre of height.
+  auto density_ratio_at = [&atmosphere](double height_m) {
+    return sim::air_density_kg_m3(atmosphere, height_m) / sim::reference_air_density_kg_m3;
+  };
+  double density_ratio = density_ratio_at(-sc.initial_state[sim::Z]);
+  // The thrust the airframe feels from the motors' own: faults, the air, process noise.
+  auto felt_thrust_N = [&](double time_s, const std::array<double, 4>& motor_thrust_N) {
+    std::array<double, 4> thrust = sim::faulty_thrust(sc.faults, time_s, motor_thrust_N);
+    if (density_ratio != 1.0)
+      for (double& f : thrust) f *= density_ratio;
+    if (motor_process_noise) add_noise(thrust);
+    return thrust;
+  };
   sim::Wind wind(sc.environment.wind, seed);
   Eigen::Vector3d wind_I_m_s = sc.environment.wind.steady_I_m_s;
   double airspeed_m_s = 0;  // held at the flight rate: the turbulence filters are tuned to it
@@ -153,12 +169,12 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
     // What the airframe feels now: the motors' thrust with faults and process noise, the rotor
     // wrench, drag in the wind and, in the dynamic environment, gravity's change with height.
     const std::array<double, 4> motors_felt_N = motors.thrust_N();
-    std::array<double, 4> thrust_N = sim::faulty_thrust(sc.faults, t, motors_felt_N);
-    if (motor_process_noise) add_noise(thrust_N);
+    std::array<double, 4> thrust_N = felt_thrust_N(t, motors_felt_N);
     sim::Wrench u = sim::wrench_from_motors(vehicle, thrust_N);
     const double height_m = -x[sim::Z];
     const Eigen::Vector3d v_I = x.segment<3>(sim::VX);
-    u.external_force_I_N = sim::drag_force_I_N(sc.environment.wind.drag_coeff_N_s_m, v_I, wind_I_m_s);
+    u.external_force_I_N =
+        sim::drag_force_I_N(density_ratio * sc.environment.wind.drag_coeff_N_s_m, v_I, wind_I_m_s);
     const double local_g = atmosphere.model == sim::EnvironmentModel::dynamic
                                ? sim::gravity_m_s2(atmosphere, height_m)
                                : vehicle.gravity_m_s2;
@@ -191,13 +207,13 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
       // Only this command can have moved the motors since the top of the loop (same t, same
       // noise): the rotor wrench held over the coming step, and logged below, follows it.
       if (!same_bits(motors.thrust_N(), motors_felt_N)) {
-        thrust_N = sim::faulty_thrust(sc.faults, t, motors.thrust_N());
-        if (motor_process_noise) add_noise(thrust_N);
+        thrust_N = felt_thrust_N(t, motors.thrust_N());
         const Eigen::Vector3d external_force_I_N = u.external_force_I_N;
         u = sim::wrench_from_motors(vehicle, thrust_N);
         u.external_force_I_N = external_force_I_N;
       }
       airspeed_m_s = (v_I - sc.environment.wind.steady_I_m_s).norm();
+      density_ratio = density_ratio_at(height_m);
       if (out.mode != flight::Mode::calibrating)
         metrics.add(t, flight_period_s, truth, out.estimate, out.reference, out.command,
                     out.saturated, int(out.mode));

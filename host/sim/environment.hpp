@@ -16,6 +16,10 @@ struct EnvironmentConfig {
   double sea_level_gravity_m_s2 = 9.80665;  // dynamic model g0: standard gravity (ISO 80000-3)
 };
 
+// The air a vehicle's thrust map and max thrust are taken to describe (ISA sea level): rotor
+// thrust and drag scale with density / this.
+inline constexpr double reference_air_density_kg_m3 = 1.225;
+
 struct AirState {
   double temperature_K;
   double pressure_Pa;
@@ -34,7 +38,8 @@ double isa_pressure_altitude_m(double pressure_Pa);
 // (IUGG mean radius).
 double gravity_at_altitude_m_s2(double sea_level_gravity_m_s2, double altitude_msl_m);
 
-// What the dynamics use at a height above the ground reference.
+// What the dynamics use at a height above the ground reference (air density: rotor thrust and
+// drag, relative to reference_air_density_kg_m3).
 double gravity_m_s2(const EnvironmentConfig& env, double height_m);
 double air_density_kg_m3(const EnvironmentConfig& env, double height_m);
 

@@ -97,6 +97,47 @@ TEST_CASE("thrust step 5.8 N climbs as 0.5 (T - m g)/m t^2 on both models") {
   }
 }
 
+TEST_CASE("thinner air: the same 6.5 N command lifts as rho / 1.225 of it, and in the dynamic ISA too") {
+  auto height_after_10s_m = [](const std::string& environment) {
+    const fs::path file = write_scenario("thin_air", R"(
+[vehicle]
+preset = "thesis-quad"
+arm_y_m = 0.078125
+[simulation]
+duration_s = 10.0
+dynamics = "nonlinear"
+ground = false
+[actuators]
+saturation = false
+[flight_computer]
+calibration_s = 0.0
+[guidance]
+plugin = "gnclab.go_to_point"
+position_m = [0.0, 0.0, 0.0]
+[controller]
+plugin = "gnclab.open_loop"
+mode = "wrench"
+wrench = [6.5, 0.0, 0.0, 0.0]
+[environment]
+)" + environment);
+    MemoryLog log;
+    REQUIRE(fly(file, &log).status == RunStatus::completed);
+    // The log shows the thrust felt; at the first tick the vehicle is still at 0 m.
+    return std::pair{-log.last("z_m"), log.at(1, "motor1_N") / log.at(1, "motor1_cmd_N")};
+  };
+  const auto [sea_level_m, sea_level_ratio] = height_after_10s_m("");
+  CHECK(sea_level_ratio == doctest::Approx(1.0).epsilon(1e-6));
+  CHECK(sea_level_m == doctest::Approx(0.5 * (6.5 - m * g) / m * 100).epsilon(1e-4));
+  const auto [thin_m, thin_ratio] = height_after_10s_m("air_density_kg_m3 = 1.1\n");
+  CHECK(thin_ratio == doctest::Approx(1.1 / 1.225).epsilon(1e-6));
+  CHECK(thin_m == doctest::Approx(0.5 * (6.5 * 1.1 / 1.225 - m * g) / m * 100).epsilon(1e-4));
+  // 1000 m above sea level in the ISA: rho = 1.1117 kg/m^3 (ISO 2533), gravity 3 mm/s^2 less.
+  const auto [high_m, high_ratio] =
+      height_after_10s_m("model = \"dynamic\"\nground_altitude_msl_m = 1000.0\n");
+  CHECK(high_ratio == doctest::Approx(1.1117 / 1.225).epsilon(2e-4));
+  CHECK(high_m < sea_level_m - 2.0);
+}
+
 TEST_CASE("equilibrium on the linear model: nothing moves") {
   MemoryLog log;
   REQUIRE(fly(scenario_path("verification/equilibrium_linear.toml"), &log).status == RunStatus::completed);
