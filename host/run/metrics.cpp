@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 #include <numbers>
 
+#include "sim/actuators.hpp"
+
 namespace gnc::run {
 
 namespace {
@@ -22,9 +24,9 @@ double wrap(double angle_rad) {
   return std::abs(angle_rad) <= pi ? angle_rad : std::remainder(angle_rad, 2 * pi);
 }
 
-MetricsAccumulator::MetricsAccumulator(const gnc_state& initial_truth, double hover_thrust_N,
+MetricsAccumulator::MetricsAccumulator(const gnc_state& initial_truth, const sim::Vehicle& vehicle,
                                        uint32_t estimated_fields)
-    : hover_thrust_N_(hover_thrust_N) {
+    : vehicle_(vehicle) {
   for (int i = 0; i < 3; ++i) previous_reference_[i] = initial_truth.pos_I_m[i];
   m_.estimated_fields = estimated_fields;
 }
@@ -87,16 +89,17 @@ void MetricsAccumulator::add(double time_s, double period_s, const gnc_state& tr
   m_.max_tilt_deg = std::max(m_.max_tilt_deg, tilt * deg_per_rad);
 
   double thrust = command.thrust_N;
-  if (command.mode == GNC_COMMAND_MOTORS)
-    thrust = double(command.motor_thrust_N[0]) + command.motor_thrust_N[1] +
-             command.motor_thrust_N[2] + command.motor_thrust_N[3];
-  const double thrust_dev = thrust - hover_thrust_N_;
-  sum_sq_thrust_ += thrust_dev * thrust_dev * period_s;
-  if (command.mode == GNC_COMMAND_WRENCH) {
-    const double mx = command.moment_B_N_m[0], my = command.moment_B_N_m[1],
-                 mz = command.moment_B_N_m[2];
-    sum_sq_moment_ += (mx * mx + my * my + mz * mz) * period_s;
+  Eigen::Vector3d moment_N_m(command.moment_B_N_m[0], command.moment_B_N_m[1], command.moment_B_N_m[2]);
+  if (command.mode == GNC_COMMAND_MOTORS) {
+    const sim::Wrench w = sim::wrench_from_motors(
+        vehicle_, {command.motor_thrust_N[0], command.motor_thrust_N[1], command.motor_thrust_N[2],
+                   command.motor_thrust_N[3]});
+    thrust = w.thrust_N;
+    moment_N_m = w.moment_B_N_m;
   }
+  const double thrust_dev = thrust - vehicle_.hover_thrust_N();
+  sum_sq_thrust_ += thrust_dev * thrust_dev * period_s;
+  sum_sq_moment_ += moment_N_m.squaredNorm() * period_s;
   if (saturated) m_.time_saturated_s += period_s;
   time_ += period_s;
   last_time_s_ = time_s;

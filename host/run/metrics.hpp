@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gnclab/plugin_api.h"
+#include "sim/vehicle.hpp"
 
 namespace gnc::run {
 
@@ -27,7 +28,8 @@ struct Metrics {
   std::array<AxisMetrics, 3> axis{};  // x, y, z
   double max_roll_deg = 0, max_pitch_deg = 0, max_tilt_deg = 0;
   double thrust_rms_deviation_N = 0;  // from hover trim: the control effort on height
-  double moment_rms_N_m = 0;          // Euclidean norm of the moment command
+  double moment_rms_N_m = 0;          // Euclidean norm of the moment command (of the motor
+                                      // thrusts', for a controller commanding those)
   double time_saturated_s = 0;
   bool crashed = false;
   // Navigation: truth - estimate per state field, for the fields the chain writes.
@@ -51,7 +53,9 @@ bool never_happened(const Figure& figure);
 class MetricsAccumulator {
  public:
   // `estimated_fields`: the state fields the navigation chain writes (their errors are metrics).
-  MetricsAccumulator(const gnc_state& initial_truth, double hover_thrust_N,
+  // `vehicle`: its hover thrust, and its arms to turn a controller's motor thrusts into the
+  // moment they command.
+  MetricsAccumulator(const gnc_state& initial_truth, const sim::Vehicle& vehicle,
                      uint32_t estimated_fields);
   // One flight tick; `period_s` is the time this tick stands for (the flight period).
   void add(double time_s, double period_s, const gnc_state& truth, const gnc_state& estimate,
@@ -68,7 +72,7 @@ class MetricsAccumulator {
   };
   std::array<AxisTracker, 3> axes_{};
   std::array<double, 3> previous_reference_{};
-  double hover_thrust_N_;
+  const sim::Vehicle& vehicle_;
   std::array<double, 12> sum_sq_estimation_{};
   int previous_mode_ = -1;
   double time_ = 0, sum_sq_position_ = 0, sum_sq_thrust_ = 0, sum_sq_moment_ = 0;

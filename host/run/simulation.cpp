@@ -148,7 +148,7 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   sim::MotorLag motors(sc.actuators.motor_time_constant_s);
   std::array<double, 4> motor_command_N{};
   flight::TickOutput out;
-  MetricsAccumulator metrics(to_abi_state(x), vehicle.hover_thrust_N(), computer.estimated_fields());
+  MetricsAccumulator metrics(to_abi_state(x), vehicle, computer.estimated_fields());
   const double flight_period_s = 1.0 / sc.flight.rate_hz;
 
   RunResult result;

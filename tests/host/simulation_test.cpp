@@ -190,9 +190,12 @@ TEST_CASE("per-motor cases through the actuator block") {
   }
   SUBCASE("motors 1 + 2 pitch the nose up") {
     MemoryLog log;
-    REQUIRE(fly(scenario_path("verification/motors_1_2.toml"), &log).status == RunStatus::completed);
+    const gnc::run::RunResult r = fly(scenario_path("verification/motors_1_2.toml"), &log);
+    REQUIRE(r.status == RunStatus::completed);
     const double t = log.last("t_s");
     CHECK(log.last("q_rad_s") == doctest::Approx(2 * 0.078125 / Iyy * t).epsilon(1e-9));
+    // Motor thrusts commanded directly still count as a moment in the metrics.
+    CHECK(r.metrics.moment_rms_N_m == doctest::Approx(2 * 0.078125).epsilon(1e-9));
     CHECK(std::abs(log.last("p_rad_s")) < 1e-12);
     CHECK(std::abs(log.last("r_rad_s")) < 1e-12);
   }
