@@ -10,12 +10,22 @@ EulerTrig euler_trig(const State& x) { return euler_trig(x[PHI], x[THETA], x[PSI
 
 namespace {
 
+// omega_dot = I^-1 (tau - omega x I omega). Out of line: the principal-axes path, the one every
+// shipped vehicle takes, stays as lean as before.
+[[gnu::noinline]] Eigen::Vector3d body_rates_dot_general(const Eigen::Matrix3d& inertia_kg_m2,
+                                                         const Eigen::Vector3d& omega_B_rad_s,
+                                                         const Eigen::Vector3d& moment_B_N_m) {
+  const Eigen::Vector3d H_B = inertia_kg_m2 * omega_B_rad_s;
+  return inertia_kg_m2.llt().solve(moment_B_N_m - omega_B_rad_s.cross(H_B));
+}
+
 // Digest section 3; with products of inertia (a full matrix in the scenario) Euler's equations
 // in their general form, omega_dot = I^-1 (tau - omega x I omega), which on principal axes
-// (the thesis's model and both presets) is the digest's per-axis form. `principal_axes` is
-// the vehicle's, worked out once per step rather than per stage.
-State nonlinear_derivative(const Vehicle& vehicle, bool principal_axes, const State& x,
-                           const EulerTrig& trig, const Wrench& u) {
+// (the thesis's model and both presets) is the digest's per-axis form. `PrincipalAxes` is the
+// vehicle's, dispatched once per step: the principal-axes code is the digest's, nothing more.
+template <bool PrincipalAxes>
+State nonlinear_derivative(const Vehicle& vehicle, const State& x, const EulerTrig& trig,
+                           const Wrench& u) {
   const double sphi = trig.s[0], cphi = trig.c[0];
   const double stheta = trig.s[1], ctheta = trig.c[1];
   const double spsi = trig.s[2], cpsi = trig.c[2];
@@ -34,15 +44,12 @@ State nonlinear_derivative(const Vehicle& vehicle, bool principal_axes, const St
   dx[VY] = -thrust_per_mass_m_s2 * (cphi * spsi * stheta - cpsi * sphi);
   dx[VZ] = vehicle.gravity_m_s2 - thrust_per_mass_m_s2 * cphi * ctheta;
   dx.segment<3>(VX) += u.external_force_I_N / vehicle.mass_kg;
-  if (principal_axes) {
+  if constexpr (PrincipalAxes) {
     dx[P] = (u.moment_B_N_m[0] + (Iyy - Izz) * q * r) / Ixx;
     dx[Q] = (u.moment_B_N_m[1] + (Izz - Ixx) * p * r) / Iyy;
     dx[R] = (u.moment_B_N_m[2] + (Ixx - Iyy) * p * q) / Izz;
   } else {
-    const Eigen::Vector3d omega_B_rad_s = x.segment<3>(P);
-    const Eigen::Vector3d H_B = vehicle.inertia_kg_m2 * omega_B_rad_s;
-    dx.segment<3>(P) =
-        vehicle.inertia_kg_m2.llt().solve(u.moment_B_N_m - omega_B_rad_s.cross(H_B));
+    dx.segment<3>(P) = body_rates_dot_general(vehicle.inertia_kg_m2, x.segment<3>(P), u.moment_B_N_m);
   }
   return dx;
 }
@@ -77,18 +84,24 @@ State rk4(const Derivative& f, const State& x, double dt_s) {
 
 // The nonlinear stages share the trig of the step's start: each stage's angles are the start's
 // plus a small increment (see shifted()).
+template <bool PrincipalAxes>
 State rk4_nonlinear(const Vehicle& vehicle, const State& x, const EulerTrig& trig,
                     const Wrench& u, double dt_s) {
-  const bool principal = vehicle.principal_axes();
   auto stage = [&](double h, const State& k) {
     const Eigen::Vector3d d = h * k.segment<3>(PHI);
-    return nonlinear_derivative(vehicle, principal, x + h * k, shifted(trig, d.data()), u);
+    return nonlinear_derivative<PrincipalAxes>(vehicle, x + h * k, shifted(trig, d.data()), u);
   };
-  const State k1 = nonlinear_derivative(vehicle, principal, x, trig, u);
+  const State k1 = nonlinear_derivative<PrincipalAxes>(vehicle, x, trig, u);
   const State k2 = stage(0.5 * dt_s, k1);
   const State k3 = stage(0.5 * dt_s, k2);
   const State k4 = stage(dt_s, k3);
   return x + (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+State rk4_nonlinear_of(const Vehicle& vehicle, const State& x, const EulerTrig& trig,
+                       const Wrench& u, double dt_s) {
+  return vehicle.principal_axes() ? rk4_nonlinear<true>(vehicle, x, trig, u, dt_s)
+                                  : rk4_nonlinear<false>(vehicle, x, trig, u, dt_s);
 }
 
 }  // namespace
@@ -101,7 +114,8 @@ State state_derivative(Model model, const Vehicle& vehicle, const State& x,
                        const EulerTrig& trig, const Wrench& u) {
   return model == Model::linear
              ? linear_derivative(vehicle, x, u)
-             : nonlinear_derivative(vehicle, vehicle.principal_axes(), x, trig, u);
+             : vehicle.principal_axes() ? nonlinear_derivative<true>(vehicle, x, trig, u)
+                                        : nonlinear_derivative<false>(vehicle, x, trig, u);
 }
 
 const EulerTrig& TrigCarry::of(const State& x) {
@@ -127,13 +141,13 @@ State rk4_step(Model model, const Vehicle& vehicle, const State& x, const Wrench
   if (model == Model::linear) {
     return rk4([&](const State& s) { return linear_derivative(vehicle, s, u); }, x, dt_s);
   }
-  return rk4_nonlinear(vehicle, x, euler_trig(x), u, dt_s);
+  return rk4_nonlinear_of(vehicle, x, euler_trig(x), u, dt_s);
 }
 
 State rk4_step(Model model, const Vehicle& vehicle, const State& x, const Wrench& u, double dt_s,
                TrigCarry& carry) {
   if (model == Model::linear) return rk4_step(model, vehicle, x, u, dt_s);
-  const State x_new = rk4_nonlinear(vehicle, x, carry.of(x), u, dt_s);
+  const State x_new = rk4_nonlinear_of(vehicle, x, carry.of(x), u, dt_s);
   carry.advance(x_new);
   return x_new;
 }
