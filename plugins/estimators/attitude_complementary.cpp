@@ -1,7 +1,8 @@
 // gnclab.attitude_complementary: the thesis's attitude package (digest section 6): roll and
 // pitch from the accelerometer, yaw from the tilt-compensated magnetometer, each blended with
 // the gyro integral, angle = a (angle + angle_rate dt) + (1 - a) angle_abs, where the angle
-// rates come from p, q, r through the Euler kinematics (digest section 2). Also writes the gyro
+// rates come from p, q, r through the Euler kinematics (digest section 2) and a is per new
+// absolute sample (estimators/complementary_gain.hpp). Also writes the gyro
 // rates verbatim (held while invalid), so the standard chain is
 // attitude_complementary -> altitude_kf -> lateral_kf.
 //
@@ -27,8 +28,9 @@ class AttitudeComplementary {
       "1.0.0", "Roll/pitch from the accelerometer, yaw from the magnetometer, gyro integral"};
   static constexpr gnc_param_spec params[] = {
       est::gain_form,
-      est::alpha("alpha_roll_pitch", 0.99, "roll/pitch weight of the gyro integral per step"),
-      est::alpha("alpha_yaw", 0.95, "yaw weight of the gyro integral per step"),
+      est::alpha("alpha_roll_pitch", 0.99,
+                 "roll/pitch weight of the gyro integral per new accelerometer sample"),
+      est::alpha("alpha_yaw", 0.95, "yaw weight of the gyro integral per new magnetometer sample"),
       est::omega_c("omega_c_roll_pitch", 2.43, "roll/pitch cut-off between gyro and accelerometer"),
       est::omega_c("omega_c_yaw", 1.2, "yaw cut-off between gyro and magnetometer"),
       est::declination,
@@ -39,7 +41,8 @@ class AttitudeComplementary {
       GNC_STATE_BIT(GNC_STATE_R);
 
   gnc_status init(const gnc::Init& in) {
-    roll_pitch_gain_ = est::ComplementaryGain(in.params, "alpha_roll_pitch", "omega_c_roll_pitch");
+    roll_gain_ = est::ComplementaryGain(in.params, "alpha_roll_pitch", "omega_c_roll_pitch");
+    pitch_gain_ = roll_gain_;
     yaw_gain_ = est::ComplementaryGain(in.params, "alpha_yaw", "omega_c_yaw");
     declination_rad_ = float(in.params.real("declination_rad"));
     reset();
@@ -47,6 +50,9 @@ class AttitudeComplementary {
   }
 
   void reset() {
+    roll_gain_.reset();
+    pitch_gain_.reset();
+    yaw_gain_.reset();
     euler_rad_.setZero();
     rates_rad_s_.setZero();
   }
@@ -62,19 +68,24 @@ class AttitudeComplementary {
         for (float& angle : predicted) angle = gnc::lib::wrap_pi(angle);
       }
       euler_rad_ = predicted;
+      roll_gain_.elapse(dt_s);
+      pitch_gain_.elapse(dt_s);
+      yaw_gain_.elapse(dt_s);
       if (est::is_new_sample(sensors.accel_B_m_s2)) {
         const Eigen::Vector3f f = est::vector_of(sensors.accel_B_m_s2);
-        const float a = roll_pitch_gain_.at(dt_s);
         if (const std::optional<float> roll = nav::accel_roll(f))
-          euler_rad_.x() = nav::complementary_blend(predicted.x(), *roll, a);
+          euler_rad_.x() =
+              nav::complementary_blend(predicted.x(), *roll, roll_gain_.take_correction());
         if (const std::optional<float> pitch = nav::accel_pitch(f))
-          euler_rad_.y() = nav::complementary_blend(predicted.y(), *pitch, a);
+          euler_rad_.y() =
+              nav::complementary_blend(predicted.y(), *pitch, pitch_gain_.take_correction());
       }
       if (est::is_new_sample(sensors.mag_B_uT)) {
         if (const std::optional<float> yaw =
                 nav::mag_heading(est::vector_of(sensors.mag_B_uT), euler_rad_.x(),
                                  euler_rad_.y(), declination_rad_))
-          euler_rad_.z() = nav::complementary_blend(predicted.z(), *yaw, yaw_gain_.at(dt_s));
+          euler_rad_.z() =
+              nav::complementary_blend(predicted.z(), *yaw, yaw_gain_.take_correction());
       }
     }
     for (unsigned i = 0; i < 3; ++i) {
@@ -85,7 +96,7 @@ class AttitudeComplementary {
   }
 
  private:
-  est::ComplementaryGain roll_pitch_gain_, yaw_gain_;
+  est::ComplementaryGain roll_gain_, pitch_gain_, yaw_gain_;
   float declination_rad_ = 0.0f;
   Eigen::Vector3f euler_rad_ = Eigen::Vector3f::Zero();
   Eigen::Vector3f rates_rad_s_ = Eigen::Vector3f::Zero();

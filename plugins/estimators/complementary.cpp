@@ -1,6 +1,7 @@
 // gnclab.complementary_roll, gnclab.complementary_pitch, gnclab.complementary_yaw: the
 // thesis's single-axis angular complementary filter (digest section 6),
-//   angle = a (angle + rate dt) + (1 - a) angle_abs,
+//   angle = a (angle + rate dt) + (1 - a) angle_abs, a per new absolute sample
+//   (estimators/complementary_gain.hpp),
 // one plugin per axis because the state field it writes is part of the descriptor. The rate is
 // that axis's body rate taken as the Euler rate (the thesis's small-angle form;
 // attitude_complementary integrates the full Euler kinematics). Absolute angles: roll and pitch
@@ -24,7 +25,8 @@ struct RollAxis {
                                   "Roll: gyro p integral blended with the accelerometer roll"};
   static constexpr gnc_param_spec params[] = {
       est::gain_form,
-      est::alpha("alpha", 0.99, "weight of the gyro integral per step (gain_form alpha)"),
+      est::alpha("alpha", 0.99,
+                 "weight of the gyro integral per new accelerometer sample (gain_form alpha)"),
       est::omega_c("omega_c", 2.43, "cut-off between gyro and accelerometer (gain_form omega_c)"),
   };
   static constexpr unsigned index = 0;  // phi in euler_rad, p in the gyro
@@ -52,7 +54,8 @@ struct YawAxis {
       "Yaw: gyro r integral blended with the tilt-compensated magnetometer heading"};
   static constexpr gnc_param_spec params[] = {
       est::gain_form,
-      est::alpha("alpha", 0.95, "weight of the gyro integral per step (gain_form alpha)"),
+      est::alpha("alpha", 0.95,
+                 "weight of the gyro integral per new magnetometer sample (gain_form alpha)"),
       est::omega_c("omega_c", 1.2, "cut-off between gyro and magnetometer (gain_form omega_c)"),
       est::declination,
   };
@@ -80,7 +83,10 @@ class Complementary {
     return GNC_OK;
   }
 
-  void reset() { angle_rad_ = 0.0f; }
+  void reset() {
+    gain_.reset();
+    angle_rad_ = 0.0f;
+  }
 
   gnc_status step(const gnc_context& context, const gnc_sensors& sensors, gnc_state& estimate) {
     const float dt_s = context.dt_s;
@@ -88,9 +94,11 @@ class Complementary {
       float predicted = angle_rad_;
       if (sensors.gyro_B_rad_s.valid)
         predicted = gnc::lib::wrap_pi(predicted + sensors.gyro_B_rad_s.value[Axis::index] * dt_s);
+      gain_.elapse(dt_s);
       const std::optional<float> absolute = Axis::absolute(sensors, estimate, declination_rad_);
-      angle_rad_ = absolute ? nav::complementary_blend(predicted, *absolute, gain_.at(dt_s))
-                            : predicted;
+      angle_rad_ = absolute
+                       ? nav::complementary_blend(predicted, *absolute, gain_.take_correction())
+                       : predicted;
     }
     estimate.euler_rad[Axis::index] = angle_rad_;
     return GNC_OK;

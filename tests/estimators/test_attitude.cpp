@@ -157,6 +157,71 @@ TEST_CASE("estimators: single-axis complementary filters converge at the rate al
     }
 }
 
+namespace {
+
+// The time constant of the estimate's decay after a 30 deg step of the absolute angle
+// (accelerometer roll or magnetometer heading), with the absolute sensor sampling at source_hz
+// and the flight loop at 119 Hz: t / -ln(remaining part of the step) at the first tick that
+// has covered 63.2 % of it. t counts from the start of the interval the step's first sample
+// corrects (the previous sample): backward Euler spreads that sample over the whole interval.
+// The sensor samples and holds: a tick sees a fresh reading when a sample fell since the
+// previous tick, so at 40 Hz the corrections are 2 or 3 ticks apart.
+double step_time_constant_s(const gnc_plugin_descriptor& d, int index, double source_hz) {
+  Instance filter(d, ParamValues(d).set("gain_form", "omega_c"));
+  const double step_rad = 30 * deg;
+  gnc_state estimate = filled(0.0f);  // the yaw filter's tilt compensation: level
+  gnc_sensors held = at_rest(0.0, 0.0, 0.0);
+  const int step_tick = 119;  // 1 s on the initial angle first
+  int previous_sample_tick = 0, interval_start_tick = -1;
+  for (int tick = 0; tick < 119 * 10; ++tick) {
+    const double t_s = tick * double(dt);
+    const bool sampled = tick == 0 || std::floor(t_s * source_hz + 1e-9) >
+                                          std::floor((t_s - double(dt)) * source_hz + 1e-9);
+    gnc_sensors sensors = held;
+    if (sampled) {
+      double angles[3] = {0.0, 0.0, 0.0};
+      if (tick >= step_tick) angles[index] = step_rad;
+      sensors = held = at_rest(angles[0], angles[1], angles[2]);
+      if (tick >= step_tick && interval_start_tick < 0) interval_start_tick = previous_sample_tick;
+      previous_sample_tick = tick;
+    } else {
+      sensors.accel_B_m_s2.fresh = sensors.mag_B_uT.fresh = 0;
+    }
+    filter.step(sensors, estimate);
+    const double remaining = 1.0 - double(estimate.euler_rad[index]) / step_rad;
+    if (interval_start_tick >= 0 && remaining <= std::exp(-1.0))
+      return (tick - interval_start_tick) * double(dt) / -std::log(remaining);
+  }
+  return -1.0;
+}
+
+}  // namespace
+
+TEST_CASE("estimators: omega_c is the cut-off whatever the absolute sensor's rate") {
+  // Defaults: roll/pitch 2.43 rad/s (tau 0.41 s), yaw 1.2 rad/s (tau 0.83 s). Backward Euler
+  // over a correction interval T decays by 1/(1 + omega_c T) instead of exp(-omega_c T): a
+  // time constant longer by about omega_c T / 2, 3 % for the roll at 40 Hz.
+  struct Case {
+    const gnc_plugin_descriptor* descriptor;
+    int index;  // into euler_rad
+    double omega_c_rad_s;
+  };
+  const Case cases[] = {{&gnc_plugin_descriptor_ComplementaryRoll, 0, 2.43},
+                        {&gnc_plugin_descriptor_ComplementaryYaw, 2, 1.2},
+                        {&gnc_plugin_descriptor_AttitudeComplementary, 0, 2.43},
+                        {&gnc_plugin_descriptor_AttitudeComplementary, 2, 1.2}};
+  for (const Case& c : cases)
+    for (double source_hz : {119.0, 40.0}) {  // the IMU's rate, and a magnetometer at 40 Hz
+      INFO(std::string(c.descriptor->id) << " angle " << c.index << " sampled at " << source_hz
+                                         << " Hz");
+      const double tau_s = 1.0 / c.omega_c_rad_s;
+      const double measured_s = step_time_constant_s(*c.descriptor, c.index, source_hz);
+      INFO("time constant " << measured_s << " s, 1/omega_c " << tau_s << " s");
+      CHECK(measured_s >= tau_s);
+      CHECK(measured_s <= 1.04 * tau_s);
+    }
+}
+
 TEST_CASE("estimators: complementary filters integrate the gyro alone in free fall") {
   Instance roll(gnc_plugin_descriptor_ComplementaryRoll);
   Instance attitude(gnc_plugin_descriptor_AttitudeComplementary);

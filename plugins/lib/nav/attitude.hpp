@@ -60,9 +60,11 @@ inline float complementary_blend(float predicted_rad, float absolute_rad, float 
   return wrap_pi(predicted_rad + (1.0f - a) * wrap_pi(absolute_rad - predicted_rad));
 }
 
-// The per-step a of a cut-off omega_c: backward Euler on the continuous complementary filter
-// angle' = rate + omega_c (angle_abs - angle) gives exactly the blend above with
-// a = 1 / (1 + omega_c dt), the low-pass a = tau / (tau + dt) with tau = 1 / omega_c.
+// The a of a cut-off omega_c: backward Euler on the continuous complementary filter
+// angle' = rate + omega_c (angle_abs - angle) over the interval dt a correction covers gives
+// exactly the blend above with a = 1 / (1 + omega_c dt), the low-pass a = tau / (tau + dt)
+// with tau = 1 / omega_c. dt is the time since the previous absolute sample, not the flight
+// tick, when the absolute sensor is slower than the flight loop.
 inline float alpha_from_cutoff(float omega_c_rad_s, float dt_s) {
   return 1.0f / (1.0f + omega_c_rad_s * dt_s);
 }
