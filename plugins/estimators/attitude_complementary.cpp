@@ -2,16 +2,17 @@
 // pitch from the accelerometer, yaw from the tilt-compensated magnetometer, each blended with
 // the gyro integral, angle = a (angle + angle_rate dt) + (1 - a) angle_abs, where the angle
 // rates come from p, q, r through the Euler kinematics (digest section 2) and a is per new
-// absolute sample (estimators/complementary_gain.hpp). Also writes the gyro
+// absolute sample (estimators/complementary_correction.hpp). Also writes the gyro
 // rates verbatim (held while invalid), so the standard chain is
 // attitude_complementary -> altitude_kf -> lateral_kf.
 //
 // An absolute angle enters only on a new sample that defines it (accelerometer: not in free
 // fall; magnetometer: a horizontal field component); otherwise that angle follows the gyro
-// integral alone. The heading is tilt-compensated with this step's roll and pitch.
+// integral alone. The first such sample after init or reset sets the angle instead of being
+// blended in. The heading is tilt-compensated with this step's roll and pitch.
 #include <optional>
 
-#include "estimators/complementary_gain.hpp"
+#include "estimators/complementary_correction.hpp"
 #include "estimators/readings.hpp"
 #include "lib/nav/attitude.hpp"
 #include "lib/nav/frames.hpp"
@@ -41,18 +42,18 @@ class AttitudeComplementary {
       GNC_STATE_BIT(GNC_STATE_R);
 
   gnc_status init(const gnc::Init& in) {
-    roll_gain_ = est::ComplementaryGain(in.params, "alpha_roll_pitch", "omega_c_roll_pitch");
-    pitch_gain_ = roll_gain_;
-    yaw_gain_ = est::ComplementaryGain(in.params, "alpha_yaw", "omega_c_yaw");
+    roll_ = est::ComplementaryCorrection(in.params, "alpha_roll_pitch", "omega_c_roll_pitch");
+    pitch_ = roll_;
+    yaw_ = est::ComplementaryCorrection(in.params, "alpha_yaw", "omega_c_yaw");
     declination_rad_ = float(in.params.real("declination_rad"));
     reset();
     return GNC_OK;
   }
 
   void reset() {
-    roll_gain_.reset();
-    pitch_gain_.reset();
-    yaw_gain_.reset();
+    roll_.reset();
+    pitch_.reset();
+    yaw_.reset();
     euler_rad_.setZero();
     rates_rad_s_.setZero();
   }
@@ -68,24 +69,21 @@ class AttitudeComplementary {
         for (float& angle : predicted) angle = gnc::lib::wrap_pi(angle);
       }
       euler_rad_ = predicted;
-      roll_gain_.elapse(dt_s);
-      pitch_gain_.elapse(dt_s);
-      yaw_gain_.elapse(dt_s);
+      roll_.elapse(dt_s);
+      pitch_.elapse(dt_s);
+      yaw_.elapse(dt_s);
       if (est::is_new_sample(sensors.accel_B_m_s2)) {
         const Eigen::Vector3f f = est::vector_of(sensors.accel_B_m_s2);
         if (const std::optional<float> roll = nav::accel_roll(f))
-          euler_rad_.x() =
-              nav::complementary_blend(predicted.x(), *roll, roll_gain_.take_correction());
+          euler_rad_.x() = roll_.correct(predicted.x(), *roll);
         if (const std::optional<float> pitch = nav::accel_pitch(f))
-          euler_rad_.y() =
-              nav::complementary_blend(predicted.y(), *pitch, pitch_gain_.take_correction());
+          euler_rad_.y() = pitch_.correct(predicted.y(), *pitch);
       }
       if (est::is_new_sample(sensors.mag_B_uT)) {
         if (const std::optional<float> yaw =
                 nav::mag_heading(est::vector_of(sensors.mag_B_uT), euler_rad_.x(),
                                  euler_rad_.y(), declination_rad_))
-          euler_rad_.z() =
-              nav::complementary_blend(predicted.z(), *yaw, yaw_gain_.take_correction());
+          euler_rad_.z() = yaw_.correct(predicted.z(), *yaw);
       }
     }
     for (unsigned i = 0; i < 3; ++i) {
@@ -96,7 +94,7 @@ class AttitudeComplementary {
   }
 
  private:
-  est::ComplementaryGain roll_gain_, pitch_gain_, yaw_gain_;
+  est::ComplementaryCorrection roll_, pitch_, yaw_;
   float declination_rad_ = 0.0f;
   Eigen::Vector3f euler_rad_ = Eigen::Vector3f::Zero();
   Eigen::Vector3f rates_rad_s_ = Eigen::Vector3f::Zero();

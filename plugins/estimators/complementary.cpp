@@ -1,16 +1,17 @@
 // gnclab.complementary_roll, gnclab.complementary_pitch, gnclab.complementary_yaw: the
 // thesis's single-axis angular complementary filter (digest section 6),
 //   angle = a (angle + rate dt) + (1 - a) angle_abs, a per new absolute sample
-//   (estimators/complementary_gain.hpp),
+//   (estimators/complementary_correction.hpp),
 // one plugin per axis because the state field it writes is part of the descriptor. The rate is
 // that axis's body rate taken as the Euler rate (the thesis's small-angle form;
 // attitude_complementary integrates the full Euler kinematics). Absolute angles: roll and pitch
 // from the accelerometer, yaw from the magnetometer tilt-compensated with the roll and pitch
 // already in the estimate (chain an attitude source before it). Without a new, defined
-// absolute angle (free fall, stale or invalid reading) the step integrates the gyro alone.
+// absolute angle (free fall, stale or invalid reading) the step integrates the gyro alone; the
+// first defined one after init or reset sets the angle instead of being blended in.
 #include <optional>
 
-#include "estimators/complementary_gain.hpp"
+#include "estimators/complementary_correction.hpp"
 #include "estimators/readings.hpp"
 #include "lib/nav/attitude.hpp"
 
@@ -76,7 +77,7 @@ class Complementary {
   static constexpr uint32_t writes = GNC_STATE_BIT(GNC_STATE_PHI + Axis::index);
 
   gnc_status init(const gnc::Init& in) {
-    gain_ = est::ComplementaryGain(in.params, "alpha", "omega_c");
+    correction_ = est::ComplementaryCorrection(in.params, "alpha", "omega_c");
     if constexpr (Axis::index == 2)  // yaw: the magnetometer heading needs the declination
       declination_rad_ = float(in.params.real("declination_rad"));
     reset();
@@ -84,7 +85,7 @@ class Complementary {
   }
 
   void reset() {
-    gain_.reset();
+    correction_.reset();
     angle_rad_ = 0.0f;
   }
 
@@ -94,18 +95,16 @@ class Complementary {
       float predicted = angle_rad_;
       if (sensors.gyro_B_rad_s.valid)
         predicted = gnc::lib::wrap_pi(predicted + sensors.gyro_B_rad_s.value[Axis::index] * dt_s);
-      gain_.elapse(dt_s);
+      correction_.elapse(dt_s);
       const std::optional<float> absolute = Axis::absolute(sensors, estimate, declination_rad_);
-      angle_rad_ = absolute
-                       ? nav::complementary_blend(predicted, *absolute, gain_.take_correction())
-                       : predicted;
+      angle_rad_ = absolute ? correction_.correct(predicted, *absolute) : predicted;
     }
     estimate.euler_rad[Axis::index] = angle_rad_;
     return GNC_OK;
   }
 
  private:
-  est::ComplementaryGain gain_;
+  est::ComplementaryCorrection correction_;
   float declination_rad_ = 0.0f;
   float angle_rad_ = 0.0f;
 };

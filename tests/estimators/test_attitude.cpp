@@ -148,7 +148,12 @@ TEST_CASE("estimators: single-axis complementary filters converge at the rate al
       gnc_state estimate = filled(0.0f);
       estimate.euler_rad[0] = float(c.phi);
       estimate.euler_rad[1] = float(c.theta);
-      double error = -truth[c.index];  // starts at 0
+      // The first sample sets the angle: 0 here, so that the truth is a step from 0.
+      double initial[] = {c.phi, c.theta, c.psi};
+      initial[c.index] = 0.0;
+      filter.step(at_rest(initial[0], initial[1], initial[2]), estimate);
+      REQUIRE(std::fabs(double(estimate.euler_rad[c.index])) < 1e-6);
+      double error = -truth[c.index];
       for (int k = 0; k < 300; ++k) {
         filter.step(sensors, estimate);
         error *= a;
@@ -219,6 +224,54 @@ TEST_CASE("estimators: omega_c is the cut-off whatever the absolute sensor's rat
       INFO("time constant " << measured_s << " s, 1/omega_c " << tau_s << " s");
       CHECK(measured_s >= tau_s);
       CHECK(measured_s <= 1.04 * tau_s);
+    }
+}
+
+TEST_CASE("estimators: the first defining reading sets each angle, and reset waits for it again") {
+  // A vehicle starting at a yaw of 179 deg: blended from 0 the estimate would read 0.15 deg
+  // after the first sample and the controller would swing the vehicle round.
+  const double phi = 0.2, theta = -0.1, psi = 3.124;
+  const Eigen::Vector3f f = to_float(rotation_BI(phi, theta, psi) * Eigen::Vector3d(0, 0, -g));
+  const Eigen::Vector3f m = to_float(rotation_BI(phi, theta, psi) * mag_field_I);
+  const float roll = *nav::accel_roll(f), pitch = *nav::accel_pitch(f);
+  const float heading = *nav::mag_heading(m, roll, pitch, 0.0f);
+  REQUIRE(std::fabs(double(heading) - psi) < 1e-5);
+  const float measured[] = {roll, pitch, heading};
+  struct Case {
+    const gnc_plugin_descriptor* descriptor;
+    int first, last;  // the euler_rad entries it writes
+  };
+  const Case cases[] = {{&gnc_plugin_descriptor_ComplementaryRoll, 0, 0},
+                        {&gnc_plugin_descriptor_ComplementaryPitch, 1, 1},
+                        {&gnc_plugin_descriptor_ComplementaryYaw, 2, 2},
+                        {&gnc_plugin_descriptor_AttitudeComplementary, 0, 2}};
+  for (const Case& c : cases)
+    for (const char* form : {"alpha", "omega_c"}) {
+      INFO(std::string(c.descriptor->id) << " " << form);
+      Instance filter(*c.descriptor, ParamValues(*c.descriptor).set("gain_form", form));
+      for (int pass = 0; pass < 2; ++pass) {  // after init, then after reset
+        gnc_state estimate = filled(0.0f);
+        estimate.euler_rad[0] = roll;  // what the yaw filter's tilt compensation uses
+        estimate.euler_rad[1] = pitch;
+        // Before the first defining reading the angles follow the gyro alone.
+        gnc_sensors no_absolute = free_fall({0.0, 0.0, 0.5});
+        for (int k = 0; k < 10; ++k) filter.step(no_absolute, estimate);
+        if (c.last == 2) CHECK(double(estimate.euler_rad[2]) == doctest::Approx(5 * double(dt)));
+        gnc_sensors first = at_rest(phi, theta, psi);
+        set(first.gyro_B_rad_s, {0.0, 0.0, 0.5});
+        filter.step(first, estimate);
+        for (int i = c.first; i <= c.last; ++i) CHECK(estimate.euler_rad[i] == measured[i]);
+        // From the second sample on, the blend: a reading 1 deg off moves the angle by 1 - a.
+        filter.step(at_rest(phi + 1 * deg, theta, psi), estimate);
+        if (c.first == 0) {
+          const double a =
+              std::string(form) == "alpha" ? 0.99 : 1.0 / (1.0 + 2.43 * double(dt));  // defaults
+          // Float rounding of a 0.02 deg move of a 0.2 rad angle: about 1e-7 rad, 3e-4 of it.
+          CHECK(double(estimate.euler_rad[0] - roll) ==
+                doctest::Approx((1.0 - a) * 1 * deg).epsilon(1e-3));
+        }
+        filter.reset();
+      }
     }
 }
 

@@ -1,7 +1,7 @@
-// The gain of the complementary filters in the two forms the thesis states it (digest
-// section 6): a fixed alpha per correction (flight code: 0.99 roll/pitch, 0.95 yaw) or a
-// cut-off omega_c (Sim 2/3: 2.43 rad/s roll/pitch, 1.2 rad/s yaw) turned into alpha for the
-// interval each correction covers.
+// The correction of the complementary filters' gyro integral by an absolute angle, with the
+// gain in the two forms the thesis states it (digest section 6): a fixed alpha per correction
+// (flight code: 0.99 roll/pitch, 0.95 yaw) or a cut-off omega_c (Sim 2/3: 2.43 rad/s
+// roll/pitch, 1.2 rad/s yaw) turned into alpha for the interval each correction covers.
 //
 // An absolute angle corrects the gyro integral only on a new sample, so with a sensor slower
 // than the flight loop (magnetometer at 40 Hz, flight at 119 Hz) one correction covers several
@@ -35,13 +35,19 @@ inline constexpr gnc_param_spec declination = gnc::real(
     "declination_rad", 0.0, "rad", -gnc::lib::pi, gnc::lib::pi,
     "horizontal Earth field direction from inertial x towards y: atan2(east, north) of the field");
 
-// The gain of one angle's corrections: one instance per corrected angle, because each keeps
-// the time since its own previous correction (roll and pitch can differ: pitched 90 deg the
-// accelerometer defines pitch, not roll).
-class ComplementaryGain {
+// One angle's correction of the gyro integral by its absolute reading, one instance per
+// corrected angle: each keeps the time since its own previous correction (roll and pitch can
+// differ: pitched 90 deg the accelerometer defines pitch, not roll) and whether it has had one.
+//
+// The first correction after init or reset sets the angle to the reading instead of blending
+// it in, as the low-pass filters take their first reading (lib/nav/first_order.hpp): the
+// angle started from an arbitrary 0, and blended from there a vehicle standing at a yaw of
+// 179 deg would start flight believing 0. The gyro integral before that first reading stands.
+class ComplementaryCorrection {
  public:
-  ComplementaryGain() = default;
-  ComplementaryGain(const gnc::Params& params, const char* alpha_name, const char* omega_c_name)
+  ComplementaryCorrection() = default;
+  ComplementaryCorrection(const gnc::Params& params, const char* alpha_name,
+                          const char* omega_c_name)
       : from_cutoff_(std::strcmp(params.string("gain_form"), "omega_c") == 0),
         alpha_(float(params.real(alpha_name))),
         omega_c_rad_s_(float(params.real(omega_c_name))) {}
@@ -49,20 +55,30 @@ class ComplementaryGain {
   // Every step, with its dt: the time the gyro integral alone has carried the angle.
   void elapse(float dt_s) { since_correction_s_ += dt_s; }
 
-  // The gyro integral's weight a in a correction now; the next interval starts here.
-  float take_correction() {
+  // The angle after a new absolute sample; the next interval starts here.
+  float correct(float predicted_rad, float absolute_rad) {
     const float interval_s = since_correction_s_;
     since_correction_s_ = 0.0f;
-    return from_cutoff_ ? lib::nav::alpha_from_cutoff(omega_c_rad_s_, interval_s) : alpha_;
+    if (!initialised_) {
+      initialised_ = true;
+      return lib::wrap_pi(absolute_rad);
+    }
+    const float a =
+        from_cutoff_ ? lib::nav::alpha_from_cutoff(omega_c_rad_s_, interval_s) : alpha_;
+    return lib::nav::complementary_blend(predicted_rad, absolute_rad, a);
   }
 
-  void reset() { since_correction_s_ = 0.0f; }
+  void reset() {
+    since_correction_s_ = 0.0f;
+    initialised_ = false;
+  }
 
  private:
   bool from_cutoff_ = false;
   float alpha_ = 1.0f;
   float omega_c_rad_s_ = 0.0f;
   float since_correction_s_ = 0.0f;
+  bool initialised_ = false;
 };
 
 }  // namespace gnc::estimators
