@@ -99,6 +99,12 @@ TickResult FlightCore::fly(const TickInput& in, const gnc_sensors& sensors, Tick
   PluginSlot& controller = mode_ == Mode::recovery && slots_.recovery_controller
                                ? *slots_.recovery_controller
                                : *slots_.controller;
+  if (previous_controller_ && previous_controller_ != &controller) {
+    // Taking over: its integrators and previous errors are from before the other one flew.
+    controller.descriptor->reset(controller.instance);
+    controller.stepped = false;
+  }
+  previous_controller_ = &controller;
   const gnc_context context = context_for(controller, flight_time_s);
   if (controller.descriptor->controller_step(controller.instance, &context, &feedback,
                                              &out.reference, &out.command) == GNC_FAILED)

@@ -2,7 +2,15 @@
 // calibration at rest, then navigation chain -> guidance -> controller -> recovery supervisor
 // -> mixer. Used unchanged by the simulator's flight computer and by the firmware. Plugin
 // instances are created and initialised by the owner (host runner or static registry); the core
-// only steps them. No allocation, no exceptions.
+// steps them, and resets a controller taking over. No allocation, no exceptions.
+//
+// Each plugin's dt is the time since its own previous step, the nominal period 1 / rate_hz on
+// its first. A controller taking over from the other controller slot (it did not fly the
+// previous tick, the other one did: recovery_controller entering recovery, controller resuming
+// after it) is reset first and steps as on its first tick, since its integrators and previous
+// errors date from before the other one flew. Guidance is not reset, so a mission continues
+// where it was; it does not step during recovery, so its first dt after recovery spans it.
+// Without a recovery_controller the one controller flies on through recovery unchanged.
 #pragma once
 
 #include <cstdint>
@@ -19,7 +27,7 @@ struct PluginSlot {
   const gnc_plugin_descriptor* descriptor = nullptr;
   void* instance = nullptr;
   float last_time_s = 0;
-  bool stepped = false;  // false until the first step (dt is then the nominal period)
+  bool stepped = false;  // false until the first step and on a takeover: dt is then nominal
 };
 
 struct FlightConfig {
@@ -90,6 +98,7 @@ class FlightCore {
   uint32_t flight_tick_ = 0;
   gnc_state estimate_{};       // persists across ticks: estimators refine the previous estimate
   gnc_state hold_reference_{};  // where recovery began
+  const PluginSlot* previous_controller_ = nullptr;  // the slot that flew most recently
 };
 
 }  // namespace gnc::flight

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 #include <gnclab/plugin.hpp>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/flight_core.hpp"
@@ -80,6 +81,47 @@ class NanController {
   }
 };
 GNC_PLUGIN(NanController)
+
+// What a recording plugin saw, in order: a reset, or a step with its dt.
+struct Event {
+  bool reset = false;
+  float dt_s = 0;
+};
+
+// Holds the altitude and records its resets and steps; Role only gives each its own record.
+template <int Role>
+class RecordingController {
+ public:
+  static constexpr gnc::Info info{Role == 0 ? "test.recording_main" : "test.recording_recovery",
+                                  gnc::Kind::controller, "Recording", "1", "records dt, resets"};
+  static inline std::vector<Event> events;
+  gnc_status init(const gnc::Init&) { return GNC_OK; }
+  void reset() { events.push_back({true, 0.0f}); }
+  gnc_status step(const gnc_context& c, const gnc_state&, const gnc_state&, gnc_command& u) {
+    events.push_back({false, c.dt_s});
+    u.thrust_N = 5.768f;  // hover trim: 0.588 kg * 9.81
+    return GNC_OK;
+  }
+};
+using MainController = RecordingController<0>;
+using RecoveryController = RecordingController<1>;
+GNC_PLUGIN(MainController)
+GNC_PLUGIN(RecoveryController)
+
+class RecordingGuidance {
+ public:
+  static constexpr gnc::Info info{"test.recording_guidance", gnc::Kind::guidance, "Recording",
+                                  "1", "records dt, resets"};
+  static inline std::vector<Event> events;
+  gnc_status init(const gnc::Init&) { return GNC_OK; }
+  void reset() { events.push_back({true, 0.0f}); }
+  gnc_status step(const gnc_context& c, const gnc_state&, gnc_state& ref) {
+    events.push_back({false, c.dt_s});
+    ref.pos_I_m[2] = -1.0f;
+    return GNC_OK;
+  }
+};
+GNC_PLUGIN(RecordingGuidance)
 
 // A slot with instance memory from a vector (the firmware uses static storage instead).
 struct Slot {
@@ -241,4 +283,77 @@ TEST_CASE("without the linear-range restriction the supervisor never intervenes,
   CHECK(out.mode == gnc::flight::Mode::flying);
   core.step({50, 0.5f, &s, &truth}, out);
   CHECK(out.mode == gnc::flight::Mode::shutdown);
+}
+
+namespace {
+
+// Events the recording plugins saw: "s" a step at the nominal 10 ms, "r" a reset, "s<dt ms>"
+// a step at another dt.
+std::string trace(const std::vector<Event>& events) {
+  std::string t;
+  for (const Event& e : events) {
+    if (!t.empty()) t += ' ';
+    if (e.reset) {
+      t += 'r';
+    } else {
+      t += 's';
+      if (std::abs(e.dt_s - 0.01f) > 1e-6f) t += std::to_string(int(std::lround(e.dt_s * 1e3f)));
+    }
+  }
+  return t;
+}
+
+// Flies ticks 0, 1 level; 2..9 in recovery (15 deg, then 9 deg still spinning); 10..12 level
+// again; 13, 14 in recovery; 15 level. 100 Hz.
+void fly_two_recoveries(gnc::flight::FlightCore& core) {
+  gnc_sensors s{};
+  gnc_state truth{};
+  gnc::flight::TickOutput out;
+  const float deg = 3.14159265f / 180.0f;
+  const gnc::flight::Mode flying = gnc::flight::Mode::flying, recovery = gnc::flight::Mode::recovery;
+  for (uint32_t tick = 0; tick <= 15; ++tick) {
+    const bool tilted = (tick >= 2 && tick <= 9) || tick == 13 || tick == 14;
+    truth.euler_rad[0] = tick == 2 || tick == 13 ? 16.0f * deg : tilted ? 9.0f * deg : 0.0f;
+    truth.omega_B_rad_s[0] = tilted ? 2.0f : 0.0f;  // above resume_rate_deg_s: stays in recovery
+    REQUIRE(core.step({tick, float(tick) / 100.0f, &s, &truth}, out).fault ==
+            gnc::flight::Fault::none);
+    CHECK(out.mode == (tilted ? recovery : flying));
+  }
+}
+
+gnc::flight::FlightConfig recovering_at_100_hz() {
+  gnc::flight::FlightConfig config = config_at(100.0f);
+  config.supervisor.linear_range_restriction = true;
+  return config;
+}
+
+}  // namespace
+
+TEST_CASE("a controller taking over from the other slot is reset and steps at the nominal period; guidance carries on") {
+  MainController::events.clear();
+  RecoveryController::events.clear();
+  RecordingGuidance::events.clear();
+  Slot guidance(gnc_plugin_descriptor_RecordingGuidance, vehicle);
+  Slot controller(gnc_plugin_descriptor_MainController, vehicle);
+  Slot recovery(gnc_plugin_descriptor_RecoveryController, vehicle);
+  gnc::flight::FlightCore core(vehicle, recovering_at_100_hz(),
+                               {&guidance.slot, nullptr, 0, &controller.slot, &recovery.slot});
+  fly_two_recoveries(core);
+  // Main: ticks 0, 1; reset, then 10 ms at 10..12 (not the 90 ms since tick 1); again at 15.
+  CHECK(trace(MainController::events) == "s s r s s s r s");
+  // Recovery: each engagement (ticks 2..9, then 13, 14) starts with a reset and 10 ms.
+  CHECK(trace(RecoveryController::events) == "r s s s s s s s s r s s");
+  // Guidance is not reset and does not step in recovery: its dt spans each recovery (90 ms
+  // from tick 1 to 10, 30 ms from 12 to 15), as a waypoint mission continues where it was.
+  CHECK(trace(RecordingGuidance::events) == "s s s90 s s s30");
+}
+
+TEST_CASE("without a recovery controller the one controller flies on through recovery, never reset") {
+  MainController::events.clear();
+  Slot guidance(gnc_plugin_descriptor_HoldPoint, vehicle);
+  Slot controller(gnc_plugin_descriptor_MainController, vehicle);
+  gnc::flight::FlightCore core(vehicle, recovering_at_100_hz(),
+                               {&guidance.slot, nullptr, 0, &controller.slot});
+  fly_two_recoveries(core);
+  CHECK(trace(MainController::events) == "s s s s s s s s s s s s s s s s");  // 16 ticks
 }

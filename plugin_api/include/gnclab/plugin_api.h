@@ -112,7 +112,8 @@ typedef struct gnc_context {
   uint32_t struct_size;
   uint32_t tick;   /* flight-computer tick, 0 on the first step */
   float time_s;    /* flight time of this tick */
-  float dt_s;      /* time since this instance's previous step (the nominal period on tick 0) */
+  float dt_s;      /* time since this instance's previous step; the nominal period on its first
+                    * step and on a controller's takeover from the other controller slot */
 } gnc_context;
 
 /* ---------------------------------------------------------------------------------------------
@@ -205,7 +206,9 @@ typedef struct gnc_plugin_descriptor {
    * GNC_FAILED; the host then does not call fini. */
   gnc_status (*init)(void *instance, const gnc_param_value *params, const gnc_vehicle *vehicle,
                      const gnc_host *host, char *error, uint32_t error_size);
-  /* [rt] Back to the state right after init. */
+  /* [rt] Back to the state right after init. The flight core calls it on a controller taking
+   * over from the other controller slot (recovery_controller entering recovery, controller
+   * resuming after it) just before that controller's step. */
   void (*reset)(void *instance);
   /* [rt] Guidance: the reference for this tick from the fed-back state. */
   gnc_status (*guidance_step)(void *instance, const gnc_context *context, const gnc_state *state,
