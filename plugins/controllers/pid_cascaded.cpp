@@ -42,7 +42,8 @@ class PidCascaded {
       gnc::real("integral_limit_xy_rad", 0.05, "rad", 0.0, 0.7,
                 "bound of the x and y integral terms"),
       gnc::real("max_tilt_rad", 0.26, "rad", 0.0, 0.7,
-                "clamp of the roll and pitch references (keep below the 15 deg recovery)"),
+                "clamp of the roll and pitch references; the attitude loop overshoots it (default "
+                "gains: a 5 deg step peaks at 7), so 0.26 can reach the 15 deg recovery"),
       ctl::gains_height,
       ctl::gains_roll,
       ctl::gains_pitch,
