@@ -54,9 +54,18 @@ State nonlinear_derivative(const Vehicle& vehicle, const State& x, const EulerTr
   return dx;
 }
 
+// At hover omega = 0: no gyroscopic term, omega_dot = I^-1 tau. Constant over a step (the
+// wrench is held), so worked out once per step, not per stage.
+Eigen::Vector3d hover_body_rates_dot(const Vehicle& vehicle, const Eigen::Vector3d& moment_B_N_m) {
+  if (vehicle.principal_axes()) return moment_B_N_m.cwiseQuotient(vehicle.inertia_kg_m2.diagonal());
+  return vehicle.inertia_kg_m2.llt().solve(moment_B_N_m);
+}
+
 // Hover linearisation (digest section 3): the state is the deviation from trim, thrust enters as
-// its deviation from m g, more thrust accelerates up (negative z_ddot).
-State linear_derivative(const Vehicle& vehicle, const State& x, const Wrench& u) {
+// its deviation from m g, more thrust accelerates up (negative z_ddot). `body_rates_dot` is
+// hover_body_rates_dot of u's moment.
+State linear_derivative(const Vehicle& vehicle, const State& x, const Wrench& u,
+                        const Eigen::Vector3d& body_rates_dot) {
   const double g = vehicle.gravity_m_s2;
   State dx;
   dx.segment<3>(X) = x.segment<3>(VX);
@@ -65,11 +74,7 @@ State linear_derivative(const Vehicle& vehicle, const State& x, const Wrench& u)
   dx[VY] = g * x[PHI];
   dx[VZ] = -(u.thrust_N - vehicle.hover_thrust_N()) / vehicle.mass_kg;
   dx.segment<3>(VX) += u.external_force_I_N / vehicle.mass_kg;  // already a deviation: 0 at trim
-  // At hover omega = 0: no gyroscopic term, omega_dot = I^-1 tau.
-  if (vehicle.principal_axes())
-    dx.segment<3>(P) = u.moment_B_N_m.cwiseQuotient(vehicle.inertia_kg_m2.diagonal());
-  else
-    dx.segment<3>(P) = vehicle.inertia_kg_m2.llt().solve(u.moment_B_N_m);
+  dx.segment<3>(P) = body_rates_dot;
   return dx;
 }
 
@@ -113,7 +118,7 @@ State state_derivative(Model model, const Vehicle& vehicle, const State& x, cons
 State state_derivative(Model model, const Vehicle& vehicle, const State& x,
                        const EulerTrig& trig, const Wrench& u) {
   return model == Model::linear
-             ? linear_derivative(vehicle, x, u)
+             ? linear_derivative(vehicle, x, u, hover_body_rates_dot(vehicle, u.moment_B_N_m))
              : vehicle.principal_axes() ? nonlinear_derivative<true>(vehicle, x, trig, u)
                                         : nonlinear_derivative<false>(vehicle, x, trig, u);
 }
@@ -139,7 +144,9 @@ void TrigCarry::advance(const State& x_new) {
 // The model is dispatched once per step, not per stage, so each stage inlines its derivative.
 State rk4_step(Model model, const Vehicle& vehicle, const State& x, const Wrench& u, double dt_s) {
   if (model == Model::linear) {
-    return rk4([&](const State& s) { return linear_derivative(vehicle, s, u); }, x, dt_s);
+    const Eigen::Vector3d body_rates_dot = hover_body_rates_dot(vehicle, u.moment_B_N_m);
+    return rk4([&](const State& s) { return linear_derivative(vehicle, s, u, body_rates_dot); },
+               x, dt_s);
   }
   return rk4_nonlinear_of(vehicle, x, euler_trig(x), u, dt_s);
 }
