@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <fmt/format.h>
-#include <limits>
 #include <memory>
 #include <numbers>
 
@@ -113,15 +112,6 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   sim::MotorNoise motor_noise(sc.actuators.motor_noise, seed);
   std::array<double, 4> motor_noise_N{};  // process noise, redrawn on its own clock
   const bool motor_process_noise = !sc.actuators.motor_noise.ideal;
-  // Ideal motors draw nothing: their clock never ends a step.
-  const double never_s = std::numeric_limits<double>::infinity();
-  // Only a spinning motor is noisy: one stopped (motors off, shut down, lost) gives no thrust at
-  // all. Only a noisy motor is kept from pulling below zero: the ideal actuator of the
-  // verification cases may command negative thrust deviations.
-  auto add_noise = [&](std::array<double, 4>& thrust) {
-    for (int i = 0; i < 4; ++i)
-      if (thrust[i] > 0) thrust[i] = std::max(0.0, thrust[i] + motor_noise_N[i]);
-  };
   // Rotor thrust and drag scale with the air's density, relative to the air the thrust map and
   // max_thrust_N describe (ISA sea level, 1.225 kg/m^3). Held at the flight rate, as the
   // airspeed: it changes by 1e-4 per metre of height.
@@ -129,12 +119,17 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
     return sim::air_density_kg_m3(atmosphere, height_m) / sim::reference_air_density_kg_m3;
   };
   double density_ratio = density_ratio_at(-sc.initial_state[sim::Z]);
-  // The thrust the airframe feels from the motors' own: faults, the air, process noise.
+  // The thrust the airframe feels from the motors' own: faults, the air, process noise. Only a
+  // spinning motor is noisy: one stopped (motors off, shut down, lost) gives no thrust at all.
+  // Only a noisy motor is kept from pulling below zero: the ideal actuator of the verification
+  // cases may command negative thrust deviations.
   auto felt_thrust_N = [&](double time_s, const std::array<double, 4>& motor_thrust_N) {
     std::array<double, 4> thrust = sim::faulty_thrust(sc.faults, time_s, motor_thrust_N);
     if (density_ratio != 1.0)
       for (double& f : thrust) f *= density_ratio;
-    if (motor_process_noise) add_noise(thrust);
+    if (motor_process_noise)
+      for (int i = 0; i < 4; ++i)
+        if (thrust[i] > 0) thrust[i] = std::max(0.0, thrust[i] + motor_noise_N[i]);
     return thrust;
   };
   sim::Wind wind(sc.environment.wind, seed);
@@ -262,7 +257,8 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
     while (physics.next_s() <= t + sim::simultaneous_s) physics.advance(), physics_step = true;
     const double t_next = std::min({physics.next_s(), flight_clock.next_s(),
                                     sensor_suite.next_sample_s(),
-                                    motor_process_noise ? motor_noise_clock.next_s() : never_s,
+                                    // ideal motors draw nothing: their clock ends no step
+                                    motor_process_noise ? motor_noise_clock.next_s() : duration_s,
                                     duration_s});
     const double dt = t_next - t;
 
