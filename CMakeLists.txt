@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(gnclab VERSION 0.1.0 LANGUAGES C CXX)
+project(gnclab VERSION 0.2.0 LANGUAGES C CXX)
 
 option(GNCLAB_WERROR "Treat warnings in project code as errors" OFF)
 option(GNCLAB_BUILD_TESTS "Build the tests and benchmarks" ON)
@@ -29,6 +29,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
 
 add_subdirectory(plugin_api)
 add_subdirectory(firmware)

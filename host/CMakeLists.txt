@@ -1,8 +1,15 @@
 # The desktop host: simulator, plugin loader, scenario loader, runner and the gnclab CLI.
-add_library(gnclab_common STATIC common/suggest.cpp common/json.cpp common/json_reader.cpp
-  common/text_file.cpp)
+# The version and git revision, regenerated at every build (written only when they change).
+set(version_cpp "${CMAKE_CURRENT_BINARY_DIR}/version.cpp")
+add_custom_target(gnclab_version_stamp
+  COMMAND "${CMAKE_COMMAND}" -D "OUTPUT=${version_cpp}" -D "SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    -D "VERSION=${PROJECT_VERSION}" -P "${CMAKE_CURRENT_SOURCE_DIR}/common/version.cmake"
+  BYPRODUCTS "${version_cpp}" VERBATIM)
+add_library(gnclab_common STATIC common/suggest.cpp common/json.cpp common/text_file.cpp
+  "${version_cpp}")
+add_dependencies(gnclab_common gnclab_version_stamp)
 target_include_directories(gnclab_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(gnclab_common PUBLIC fmt::fmt)
+target_link_libraries(gnclab_common PUBLIC fmt::fmt nlohmann_json::nlohmann_json)
 
 add_subdirectory(sim)
 add_subdirectory(plugins)

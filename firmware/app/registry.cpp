@@ -1,5 +1,7 @@
 #include "app/registry.hpp"
 
+#include "core/signal_name.hpp"
+
 #include <cstdio>
 #include <cstring>
 
@@ -36,12 +38,13 @@ bool Registry::init(const StaticImage& image) {
                     unsigned(p.storage_size), unsigned(p.storage_align));
       return fail(index, text);
     }
-    hosts_[i] = {this, index};
-    abi_hosts_[i] = {sizeof(gnc_host), &hosts_[i], &Registry::log, &Registry::declare_signal,
-                     &Registry::set_signal};
+    hosts_[i] = {this, index, uint8_t(signal_count_), 0, true};
+    abi_hosts_[i] = {sizeof(gnc_host),     &hosts_[i], &Registry::log, &Registry::declare_signal,
+                     &Registry::set_signal, GNC_ABI_MINOR, &Registry::report_mission};
     char error[160] = "";
-    if (d.init(p.storage, p.params, &image.vehicle, &abi_hosts_[i], error, sizeof error) ==
-        GNC_FAILED) {
+    const gnc_status status = d.init(p.storage, p.params, &image.vehicle, &abi_hosts_[i], error, sizeof error);
+    hosts_[i].in_init = false;
+    if (GNC_STATUS_FAILED(status)) {
       std::snprintf(text, sizeof text, "%s '%s': init failed: %s", p.slot, p.id,
                     error[0] ? error : "(the plugin gave no reason)");
       return fail(index, text);
@@ -69,10 +72,24 @@ int32_t Registry::store(const char* a, const char* b) {
   return int32_t(at);
 }
 
+int32_t Registry::refuse_signal(const PluginHost& host, const char* why) {
+  char text[96];
+  std::snprintf(text, sizeof text, "declare_signal refused: %s", why);
+  sink_(sink_context_, host.index, GNC_LOG_WARNING, text);
+  return -1;
+}
+
+// The simulator's rules (host/run/plugin_instance.cpp), so that SITL flies what it flies.
 int32_t Registry::declare_signal(void* context, const char* name, const char* unit) {
-  const PluginHost& host = *static_cast<PluginHost*>(context);
+  PluginHost& host = *static_cast<PluginHost*>(context);
   Registry& r = *host.registry;
-  if (!name || !*name || r.signal_count_ >= max_signals) return -1;
+  if (!host.in_init) return r.refuse_signal(host, "signals are declared in init only");
+  if (!flight::valid_name(name)) return r.refuse_signal(host, "the name must match [a-z][a-z0-9_]{0,31}");
+  if (!flight::valid_unit(unit)) return r.refuse_signal(host, "the unit holds a comma, quote or line break");
+  if (r.signal_count_ >= max_signals) return r.refuse_signal(host, "the flight's signals are all declared");
+  for (uint32_t i = host.first_signal; i < r.signal_count_; ++i)
+    if (std::strcmp(r.pool_ + r.name_at_[i] + std::strlen(r.image_->plugins[host.index].slot) + 1, name) == 0)
+      return r.refuse_signal(host, "declared twice");
   // "<slot>.<name>": the simulator's naming, so both logs have the same columns.
   char prefix[40];
   std::snprintf(prefix, sizeof prefix, "%s.", r.image_->plugins[host.index].slot);
@@ -82,12 +99,21 @@ int32_t Registry::declare_signal(void* context, const char* name, const char* un
   r.name_at_[r.signal_count_] = uint16_t(name_at);
   r.unit_at_[r.signal_count_] = uint16_t(unit_at);
   r.values_[r.signal_count_] = 0.0f;
-  return int32_t(r.signal_count_++);
+  ++r.signal_count_;
+  return int32_t(host.signal_count++);
 }
 
 void Registry::set_signal(void* context, int32_t handle, float value) {
-  Registry& r = *static_cast<PluginHost*>(context)->registry;
-  if (handle >= 0 && uint32_t(handle) < r.signal_count_) r.values_[handle] = value;
+  const PluginHost& host = *static_cast<PluginHost*>(context);
+  // Only its own signals: a handle it did not declare is ignored, never another plugin's.
+  if (handle >= 0 && handle < host.signal_count) host.registry->values_[host.first_signal + handle] = value;
+}
+
+void Registry::report_mission(void* context, uint32_t reached, uint32_t total, int32_t complete) {
+  const PluginHost& host = *static_cast<PluginHost*>(context);
+  Registry& r = *host.registry;
+  if (r.image_->plugins[host.index].role != link::Role::guidance) return;
+  r.mission_ = {true, reached, total, complete != 0};
 }
 
 }  // namespace gnc::firmware

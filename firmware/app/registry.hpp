@@ -27,6 +27,14 @@ class Registry {
   uint32_t plugin_count() const { return count_; }
   uint32_t estimated_fields() const { return estimated_fields_; }
 
+  // The guidance's mission progress as it last reported it (ABI 1.1 report_mission).
+  struct Mission {
+    bool reported;
+    uint32_t reached, total;
+    bool complete;
+  };
+  const Mission& mission() const { return mission_; }
+
   uint32_t signal_count() const { return signal_count_; }
   const char* signal_name(uint32_t i) const { return pool_ + name_at_[i]; }
   const char* signal_unit(uint32_t i) const { return pool_ + unit_at_[i]; }
@@ -36,10 +44,14 @@ class Registry {
   struct PluginHost {
     Registry* registry;
     uint8_t index;
+    uint8_t first_signal = 0, signal_count = 0;  // its handles 0.. map to values_[first_signal..]
+    bool in_init = false;                        // declare_signal is refused outside init
   };
   static void log(void* context, gnc_log_level level, const char* message);
   static int32_t declare_signal(void* context, const char* name, const char* unit);
   static void set_signal(void* context, int32_t handle, float value);
+  static void report_mission(void* context, uint32_t reached, uint32_t total, int32_t complete);
+  int32_t refuse_signal(const PluginHost& host, const char* why);
   bool fail(uint8_t plugin, const char* text);
   // Copies `a` then `b` into the string pool; the offset of the copy, or -1 when it is full.
   int32_t store(const char* a, const char* b);
@@ -52,8 +64,9 @@ class Registry {
   flight::PluginSlot slots_[max_plugins]{};
   PluginHost hosts_[max_plugins]{};
   gnc_host abi_hosts_[max_plugins]{};
+  Mission mission_{};
 
-  static constexpr uint32_t max_signals = 64;  // as the simulator: keeps a log row bounded
+  static constexpr uint32_t max_signals = GNC_MAX_SIGNALS;  // as the simulator
   uint32_t signal_count_ = 0;
   uint16_t name_at_[max_signals]{}, unit_at_[max_signals]{};
   float values_[max_signals]{};

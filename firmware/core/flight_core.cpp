@@ -1,6 +1,7 @@
 #include "core/flight_core.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace gnc::flight {
 
@@ -21,6 +22,18 @@ bool finite(const gnc_state& s) {
 bool finite(const gnc_command& c) {
   if (c.mode == GNC_COMMAND_MOTORS) return finite(c.motor_thrust_N, 4);
   return std::isfinite(c.thrust_N) && finite(c.moment_B_N_m, 3);
+}
+
+bool failed(gnc_status status) { return GNC_STATUS_FAILED(status); }
+
+// Copies into `estimate` the fields of `written` that `writes_state` (GNC_STATE_BIT set) names.
+void keep_declared(const gnc_state& written, uint32_t writes_state, gnc_state& estimate) {
+  float from[GNC_STATE_COUNT], to[GNC_STATE_COUNT];
+  std::memcpy(from, &written, sizeof from);
+  std::memcpy(to, &estimate, sizeof to);
+  for (int i = 0; i < GNC_STATE_COUNT; ++i)
+    if (writes_state & GNC_STATE_BIT(i)) to[i] = from[i];
+  std::memcpy(&estimate, to, sizeof to);
 }
 
 }  // namespace
@@ -68,8 +81,12 @@ TickResult FlightCore::fly(const TickInput& in, const gnc_sensors& sensors, Tick
   for (uint32_t i = 0; i < slots_.navigation_count; ++i) {
     PluginSlot& slot = slots_.navigation[i];
     const gnc_context context = context_for(slot, flight_time_s);
-    if (slot.descriptor->estimator_step(slot.instance, &context, &sensors, &estimate_) == GNC_FAILED)
+    // The estimator writes into its own copy; only the fields it declared reach the estimate,
+    // so one declaring phi cannot overwrite another's z.
+    gnc_state own = estimate_;
+    if (failed(slot.descriptor->estimator_step(slot.instance, &context, &sensors, &own)))
       return {Fault::plugin_failed, &slot};
+    keep_declared(own, slot.descriptor->writes_state, estimate_);
     if (!finite(estimate_)) return {Fault::non_finite, &slot};
   }
   out.estimate = estimate_;
@@ -90,8 +107,7 @@ TickResult FlightCore::fly(const TickInput& in, const gnc_sensors& sensors, Tick
     PluginSlot& guidance = *slots_.guidance;
     const gnc_context context = context_for(guidance, flight_time_s);
     out.reference = gnc_state{};
-    if (guidance.descriptor->guidance_step(guidance.instance, &context, &feedback,
-                                           &out.reference) == GNC_FAILED)
+    if (failed(guidance.descriptor->guidance_step(guidance.instance, &context, &feedback, &out.reference)))
       return {Fault::plugin_failed, &guidance};
     if (!finite(out.reference)) return {Fault::non_finite, &guidance};
   }
@@ -106,8 +122,8 @@ TickResult FlightCore::fly(const TickInput& in, const gnc_sensors& sensors, Tick
   }
   previous_controller_ = &controller;
   const gnc_context context = context_for(controller, flight_time_s);
-  if (controller.descriptor->controller_step(controller.instance, &context, &feedback,
-                                             &out.reference, &out.command) == GNC_FAILED)
+  if (failed(controller.descriptor->controller_step(controller.instance, &context, &feedback,
+                                                    &out.reference, &out.command)))
     return {Fault::plugin_failed, &controller};
   if (!finite(out.command)) return {Fault::non_finite, &controller};
 

@@ -5,27 +5,25 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
+#include <memory>
 
 #include "bench/thrust_fit.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
+#include "common/text_file.hpp"
 #include "report/csv_reader.hpp"
 
 namespace gnc::cli {
 
 namespace fs = std::filesystem;
 
-const char* const bench_help = R"(usage: gnclab bench fit MEASUREMENTS.csv [--linear-up-to PCT] [--idle PCT] [-o FILE.toml]
-
-The thrust bench (thesis procedure: each motor stepped 0 -> 100 % in 5 % increments, 4-5
+constexpr const char* fit_description = R"(The thrust bench (thesis procedure: each motor stepped 0 -> 100 % in 5 % increments, 4-5
 repetitions). MEASUREMENTS.csv has a header and the columns motor (1-4), command_pct (0-100)
 and thrust_g (any order; other columns are ignored), one row per reading. Fits each motor's
 thrust profile, grams = grams_per_command * command - offset_g, on 0 .. PCT % (default 60),
 prints each fit's residual and writes the [vehicle.esc] table for a scenario (default: to
 stdout): the four profiles, idle_command (--idle, default 15 %) and weakest_max_g, the weakest
-motor's thrust at PCT %, above which no request goes. `gnclab firmware build` bakes it in.
-)";
+motor's thrust at PCT %, above which no request goes. `gnclab firmware build` bakes it in.)";
 
 namespace {
 
@@ -58,40 +56,16 @@ std::vector<bench::Sample> read_measurements(const fs::path& file) {
   return samples;
 }
 
-double percent_option(const Args& args, std::size_t& i, double low, double high) {
-  if (i + 1 >= args.size()) throw UsageError{fmt::format("{} needs a percentage", args[i])};
-  const std::string& text = args[++i];
-  double v = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (error != std::errc() || end != text.data() + text.size() || !(v > low && v <= high))
-    throw UsageError{fmt::format("{} needs a percentage in ({:g}, {:g}], got '{}'", args[i - 1], low, high, text)};
-  return v / 100;
-}
 
-}  // namespace
-
-int bench_command(const Args& args) {
-  if (args.empty() || args[0] != "fit")
-    throw UsageError{args.empty() ? "missing the sub-command: fit" : fmt::format("unknown sub-command '{}'; the one there is: fit", args[0])};
+struct FitArgs {
   fs::path measurements, output;
-  double linear_top = 0.6, idle = 0.15;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "-o" || args[i] == "--output") {
-      if (i + 1 >= args.size()) throw UsageError{fmt::format("{} needs a file name", args[i])};
-      output = args[++i];
-    } else if (args[i] == "--linear-up-to") {
-      linear_top = percent_option(args, i, 0, 100);
-    } else if (args[i] == "--idle") {
-      idle = percent_option(args, i, 0, 100);
-    } else if (args[i].starts_with("-")) {
-      throw UsageError{fmt::format("unknown option '{}'", args[i])};
-    } else if (measurements.empty()) {
-      measurements = args[i];
-    } else {
-      throw UsageError{fmt::format("one MEASUREMENTS.csv expected, got a second: '{}'", args[i])};
-    }
-  }
-  if (measurements.empty()) throw UsageError{"missing MEASUREMENTS.csv"};
+  double linear_top_pct = 60, idle_pct = 15;
+};
+
+int fit_command(const FitArgs& a) {
+  const fs::path& measurements = a.measurements;
+  const fs::path& output = a.output;
+  const double linear_top = a.linear_top_pct / 100, idle = a.idle_pct / 100;
   bench::ThrustFit fit;
   try {
     fit = bench::fit_thrust_profiles(read_measurements(measurements), linear_top, idle);
@@ -105,12 +79,34 @@ int bench_command(const Args& args) {
     fmt::print("{}", toml);
     return exit_codes::ok;
   }
-  std::ofstream out(output, std::ios::binary);
-  out << toml;
-  out.close();
-  if (!out) throw Error(fmt::format("cannot write '{}'; check the folder", output.string()));
+  write_text_file(output, toml);
   fmt::print("{}wrote {}\n", toml, output.string());
   return exit_codes::ok;
+}
+
+}  // namespace
+
+Action add_bench_command(CLI::App& gnclab) {
+  CLI::App* cmd = gnclab.add_subcommand("bench", "thrust bench: per-motor ESC profiles as [vehicle.esc]");
+  cmd->require_subcommand(1);
+  CLI::App* fit = cmd->add_subcommand("fit", "fit the ESC thrust profiles of a thrust bench's measurements");
+  fit->footer(fit_description);
+  auto a = std::make_shared<FitArgs>();
+  fit->add_option("MEASUREMENTS.csv", a->measurements, "the bench's readings")->required();
+  fit->add_option("-o,--output", a->output, "write the [vehicle.esc] table to FILE.toml (default: stdout)")
+      ->type_name("FILE.toml");
+  const auto percent = CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (text.empty() || error != std::errc() || end != text.data() + text.size() || !(v > 0 && v <= 100))
+          return fmt::format("expected a percentage in (0, 100], got '{}'", text);
+        return {};
+      },
+      "", "percentage");
+  fit->add_option("--linear-up-to", a->linear_top_pct, "fit the profiles on 0 .. PCT % (default 60)")->check(percent);
+  fit->add_option("--idle", a->idle_pct, "the ESC's idle command, % (default 15)")->check(percent);
+  return [a] { return fit_command(*a); };
 }
 
 }  // namespace gnc::cli

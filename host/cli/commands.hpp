@@ -1,13 +1,19 @@
-// The gnclab sub-commands. Each returns the process exit code (see exit_codes) and throws
-// gnc::Error for anything the user can fix.
+// The gnclab sub-commands, defined with CLI11. Each add_*_command registers its sub-command
+// (options, positionals and help, from one definition) on the `gnclab` app and returns what
+// runs once the command line has parsed: the process exit code (see exit_codes). Commands
+// throw gnc::Error for anything the user can fix and UsageError for a malformed command line.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <cstdint>
+#include <functional>
 #include <string>
-#include <string_view>
-#include <vector>
 
 #include "plugins/registry.hpp"
+
+namespace gnc::scenario {
+struct Scenario;
+}
 
 namespace gnc::cli {
 
@@ -18,33 +24,32 @@ constexpr int usage = 2;         // bad command line
 constexpr int run_stopped = 3;   // the flight ended early: crash, plugin failure, NaN
 }  // namespace exit_codes
 
-using Args = std::vector<std::string>;
-
-// Thrown for a malformed command line; main prints it with the command's usage.
+// A malformed command line found after parsing (two options that contradict each other);
+// main prints it as it prints CLI11's own errors.
 struct UsageError {
   std::string message;
 };
 
-// A whole number >= 0 given to `option`; UsageError otherwise.
-uint64_t parse_count(std::string_view option, std::string_view text);
+using Action = std::function<int()>;
+
+Action add_run_command(CLI::App& gnclab);
+Action add_check_command(CLI::App& gnclab);
+Action add_plugins_command(CLI::App& gnclab);
+Action add_compare_command(CLI::App& gnclab);
+Action add_report_command(CLI::App& gnclab);
+Action add_firmware_command(CLI::App& gnclab);
+Action add_bench_command(CLI::App& gnclab);
+
+// Validators shared by the commands.
+// A whole number >= 0 (CLI11 alone would read "-1" as 2^64 - 1 for an unsigned option).
+extern const CLI::Validator non_negative_integer;
+// A finite number of seconds > 0 and at most `max_s`.
+CLI::Validator seconds_up_to(double max_s);
 
 // The registry over the default folders (built-in, GNC_PLUGIN_PATH).
 plugins::Registry default_registry();
 
-int run_command(const Args& args);
-int check_command(const Args& args);
-int plugins_command(const Args& args);
-int compare_command(const Args& args);
-int report_command(const Args& args);
-int firmware_command(const Args& args);
-int bench_command(const Args& args);
-
-extern const char* const run_help;
-extern const char* const check_help;
-extern const char* const plugins_help;
-extern const char* const compare_help;
-extern const char* const report_help;
-extern const char* const firmware_help;
-extern const char* const bench_help;
+// Warnings the scenario loader collected, one line each on stderr.
+void print_scenario_warnings(const scenario::Scenario& sc);
 
 }  // namespace gnc::cli

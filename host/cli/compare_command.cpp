@@ -1,5 +1,6 @@
 #include <algorithm>
-#include <charconv>
+#include <numeric>
+#include <sched.h>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -19,25 +20,12 @@ namespace gnc::cli {
 
 namespace fs = std::filesystem;
 
-const char* const compare_help = R"(usage: gnclab compare SCENARIO... [-o DIR] [--jobs N] [--seeds N | --seed-list A,B,C] [--timeout S] [--no-log] [--resume]
-
-Flies every variant over the same seeds and compares their metrics. Each SCENARIO is one
+constexpr const char* compare_description = R"(Flies every variant over the same seeds and compares their metrics. Each SCENARIO is one
 variant (named by its name), or, when it has [[variant]] tables, one variant per table. A
 scenario's [monte_carlo] gives the seeds and the dispersions drawn per seed; every variant gets
-the same draw for a seed (format: scenarios/README.md, "Compare").
+the same draw for a seed (format: scenarios/README.md, "Compare").)";
 
-  -o DIR            output folder (default: out/compare/<first scenario's file name>)
-  --jobs N          runs at once, each in its own process (default: the number of cores)
-  --seeds N         seeds 1..N, overriding the scenarios' [monte_carlo]
-  --seed-list A,B   exactly these seeds
-  --timeout S       seconds of wall time after which a run is killed (default 120)
-  --no-log          no run writes its log.csv (as [output] log = false in every scenario): a
-                    large Monte Carlo's metrics without ~7 MB of log per minute flown
-  --resume          keep the runs an earlier compare into DIR flew with exactly this setup
-                    (same gnclab, scenario text, plugin libraries, dispersion and seed: the
-                    fingerprint in each metrics.json) and fly only the others, e.g. after Ctrl-C
-
-Writes into DIR: <variant>/seed_<n>/ (log.csv, metrics.json) for every run, runs.csv (one row
+constexpr const char* compare_footer = R"(Writes into DIR: <variant>/seed_<n>/ (log.csv, metrics.json) for every run, runs.csv (one row
 per run), summary.csv, summary.json and summary.md (schemas: host/compare/README.md), and
 report.html (every variant's plots overlaid, Monte Carlo as mean and min-max band), and prints
 per variant the mean, standard deviation and worst case of every metric over its completed
@@ -47,82 +35,42 @@ and writes all of the above for the runs so far (the others' outcome: interrupte
 Ctrl-C ends at once.
 Exit code 0 when every run completed, 3 when some did not (a crash, plugin failure, NaN, a
 killed or hanging process), 1 for bad input, 2 for a bad command line, 128 + the signal when
-interrupted (130 for Ctrl-C).
-)";
-
-uint64_t parse_count(std::string_view option, std::string_view text) {
-  uint64_t value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size() || text.empty())
-    throw UsageError{fmt::format("{} expects a non-negative integer, got '{}'", option, text)};
-  return value;
-}
+interrupted (130 for Ctrl-C).)";
 
 namespace {
+
+// At most this many seeds in one compare (a cluster campaign's size; each run keeps a record).
+constexpr uint64_t max_seeds = 1'000'000;
+// A run's wall-time limit stays far below what the nanosecond clocks can hold (~292 years).
+constexpr double max_timeout_s = 1e6;
+
+// The CPUs this process may run on (its affinity mask: a cluster job's share, not the machine's).
+unsigned usable_cpus() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return unsigned(CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
+}
 
 struct CompareArgs {
   std::vector<fs::path> scenarios;
   fs::path output;
-  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
-  std::optional<std::vector<uint64_t>> seeds;
+  unsigned jobs = usable_cpus();
+  std::optional<uint64_t> seed_count;
+  std::vector<uint64_t> seed_list;
   double timeout_s = 120;
   bool no_log = false;
   bool resume = false;
-};
 
-CompareArgs parse_compare_args(const Args& args) {
-  CompareArgs a;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& option = args[i];
-    const auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError{fmt::format("{} needs a value", option)};
-      return args[++i];
-    };
-    if (option == "-o" || option == "--output") {
-      a.output = value();
-    } else if (option == "--jobs") {
-      const uint64_t jobs = parse_count(option, value());
-      if (jobs == 0) throw UsageError{"--jobs 0: give at least 1"};
-      a.jobs = unsigned(std::min<uint64_t>(jobs, 1024));
-    } else if (option == "--seeds" || option == "--seed-list") {
-      if (a.seeds) throw UsageError{"give either --seeds or --seed-list, once"};
-      a.seeds.emplace();
-      const std::string& text = value();
-      if (option == "--seeds") {
-        const uint64_t n = parse_count(option, text);
-        if (n == 0) throw UsageError{"--seeds 0: zero seeds; give at least 1"};
-        for (uint64_t s = 1; s <= n; ++s) a.seeds->push_back(s);
-      } else {
-        for (std::size_t start = 0; start <= text.size();) {
-          const std::size_t comma = std::min(text.find(',', start), text.size());
-          const uint64_t seed = parse_count(option, std::string_view(text).substr(start, comma - start));
-          if (std::find(a.seeds->begin(), a.seeds->end(), seed) != a.seeds->end())
-            throw UsageError{fmt::format("--seed-list lists seed {} twice", seed)};
-          a.seeds->push_back(seed);
-          start = comma + 1;
-        }
-      }
-    } else if (option == "--timeout") {
-      const std::string& text = value();
-      double t = 0;
-      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), t);
-      if (error != std::errc{} || end != text.data() + text.size() || !(t > 0) || !std::isfinite(t))
-        throw UsageError{fmt::format("--timeout expects a number of seconds > 0, got '{}'", text)};
-      a.timeout_s = t;
-    } else if (option == "--no-log") {
-      a.no_log = true;
-    } else if (option == "--resume") {
-      a.resume = true;
-    } else if (option.starts_with("-")) {
-      throw UsageError{fmt::format("unknown option '{}'", option)};
-    } else {
-      a.scenarios.emplace_back(option);
+  std::optional<std::vector<uint64_t>> seeds() const {
+    if (seed_count) {
+      std::vector<uint64_t> seeds(*seed_count);
+      std::iota(seeds.begin(), seeds.end(), uint64_t{1});
+      return seeds;
     }
+    if (!seed_list.empty()) return seed_list;
+    return std::nullopt;
   }
-  if (a.scenarios.empty()) throw UsageError{"missing SCENARIO"};
-  if (a.output.empty()) a.output = fs::path("out") / "compare" / a.scenarios.front().stem();
-  return a;
-}
+};
 
 // The HTML report's view of the compare: every run (its log and metrics.json), the statistics
 // table, and the scenario files' text.
@@ -156,13 +104,16 @@ report::ReportInput report_input(const compare::Plan& plan, const compare::Summa
   return in;
 }
 
-}  // namespace
 
-int compare_command(const Args& args) {
-  const CompareArgs a = parse_compare_args(args);
+int compare(CompareArgs a) {
+  std::vector<uint64_t> sorted = a.seed_list;
+  std::sort(sorted.begin(), sorted.end());
+  if (const auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
+    throw UsageError{fmt::format("--seed-list lists seed {} twice", *twice)};
+  if (a.output.empty()) a.output = fs::path("out") / "compare" / a.scenarios.front().stem();
   plugins::Registry registry = default_registry();
   // Everything is loaded and validated before the first run is forked.
-  compare::Plan plan = compare::load_plan(a.scenarios, a.seeds, registry);
+  compare::Plan plan = compare::load_plan(a.scenarios, a.seeds(), registry);
   if (a.no_log)
     for (compare::Variant& v : plan.variants) v.scenario.output.log = false;
 
@@ -208,6 +159,40 @@ int compare_command(const Args& args) {
              a.output.string());
   if (interrupted) return 128 + interrupt.signal();  // as the shell reports it
   return failures.empty() ? exit_codes::ok : exit_codes::run_stopped;
+}
+
+}  // namespace
+
+Action add_compare_command(CLI::App& gnclab) {
+  CLI::App* cmd = gnclab.add_subcommand("compare", "fly variants over the same seeds: statistics table, CSV, JSON, report");
+  cmd->footer(fmt::format("{}\n\n{}", compare_description, compare_footer));
+  auto a = std::make_shared<CompareArgs>();
+  cmd->add_option("SCENARIO", a->scenarios, "the scenario files, one variant each (or their [[variant]] tables)")
+      ->required();
+  cmd->add_option("-o,--output", a->output, "output folder (default: out/compare/<first scenario's file name>)")
+      ->type_name("DIR");
+  cmd->add_option("-j,--jobs", a->jobs, "runs at once, each in its own process (default: the CPUs this process may use)")
+      ->type_name("N")
+      ->check(non_negative_integer & CLI::Range(1u, 1024u));
+  CLI::Option* seeds = cmd->add_option("--seeds", a->seed_count, "seeds 1..N, overriding the scenarios' [monte_carlo]")
+                           ->type_name("N")
+                           ->check(non_negative_integer & CLI::Range(uint64_t{1}, max_seeds));
+  cmd->add_option("--seed-list", a->seed_list, "exactly these seeds, comma-separated")
+      ->type_name("A,B,...")
+      ->delimiter(',')
+      ->check(non_negative_integer)
+      ->excludes(seeds);
+  cmd->add_option("--timeout", a->timeout_s, "seconds of wall time after which a run is killed (default 120)")
+      ->type_name("S")
+      ->check(seconds_up_to(max_timeout_s));
+  cmd->add_flag("--no-log", a->no_log,
+                "no run writes its log.csv (as [output] log = false in every scenario): a large Monte "
+                "Carlo's metrics without ~7 MB of log per minute flown");
+  cmd->add_flag("--resume", a->resume,
+                "keep the runs an earlier compare into DIR flew with exactly this setup (same gnclab, "
+                "scenario text, plugin libraries, dispersion and seed: the fingerprint in each "
+                "metrics.json) and fly only the others, e.g. after Ctrl-C");
+  return [a] { return compare(*a); };
 }
 
 }  // namespace gnc::cli

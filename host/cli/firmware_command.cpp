@@ -15,26 +15,22 @@ namespace gnc::cli {
 
 namespace fs = std::filesystem;
 
-const char* const firmware_help = R"(usage: gnclab firmware build SCENARIO --board BOARD [-o DIR]
-       gnclab firmware sitl SCENARIO [-o DIR] [--duration S]
-       gnclab firmware pil SCENARIO [-o DIR] [--duration S]
+constexpr const char* build_description = R"(Compiles the plugins SCENARIO selects, with its resolved parameters, vehicle and flight
+settings baked in as constant data, into a firmware image for BOARD:
+  sitl        the firmware as a host program (software in the loop)
+  qemu-an386  Cortex-M4F image for qemu-system-arm -M mps2-an386
+  nano33ble   Cortex-M4F image for the Arduino Nano 33 BLE (nRF52840)
+Writes DIR/generated (registry.cpp, plugins.cmake), DIR/build-BOARD (the build tree, with the
+image) and, for Cortex-M4F boards, DIR/size-BOARD.txt: flash and RAM, checked against the
+nano33ble budget (256 KB flash, 64 KB RAM). Default DIR: out/<scenario>/firmware.)";
 
-build  compiles the plugins SCENARIO selects, with its resolved parameters, vehicle and flight
-       settings baked in as constant data, into a firmware image for BOARD:
-         sitl        the firmware as a host program (software in the loop)
-         qemu-an386  Cortex-M4F image for qemu-system-arm -M mps2-an386
-         nano33ble   Cortex-M4F image for the Arduino Nano 33 BLE (nRF52840)
-       Writes DIR/generated (registry.cpp, plugins.cmake), DIR/build-BOARD (the build tree,
-       with the image) and, for Cortex-M4F boards, DIR/size-BOARD.txt: flash and RAM, checked
-       against the nano33ble budget (256 KB flash, 64 KB RAM). Default DIR: out/<scenario>/firmware.
-sitl   builds the sitl image and flies SCENARIO with it in the simulator's loop, in lockstep.
-pil    builds the qemu-an386 image and flies SCENARIO with it under QEMU in the loop
-       (processor in the loop); prints the instructions per flight step.
-       Both write DIR/log.csv (the same columns as gnclab run) and DIR/board.log; default DIR:
-       out/<scenario>-sitl or out/<scenario>-pil. --duration S flies only the first S seconds.
+constexpr const char* fly_footer = R"(Writes DIR/log.csv (the same columns as gnclab run) and DIR/board.log; default DIR:
+out/<scenario>-sitl or out/<scenario>-pil.
 Exit codes: 0 success, 1 bad input, a failed build or an image over its budget, 2 bad command
-line, 3 the flight ended early.
-)";
+line, 3 the flight ended early.)";
+
+// The longest flight in the loop (a day: the boards' clocks and logs are sized for flights).
+constexpr double max_duration_s = 86400;
 
 namespace {
 
@@ -44,47 +40,6 @@ struct FirmwareArgs {
   std::optional<firmware::Board> board;
   std::optional<double> duration_s;
 };
-
-FirmwareArgs parse(const Args& args) {
-  FirmwareArgs a;
-  auto value = [&](std::size_t& i) -> const std::string& {
-    if (i + 1 >= args.size()) throw UsageError{fmt::format("{} needs a value", args[i])};
-    return args[++i];
-  };
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    if (arg == "-o" || arg == "--output") {
-      a.output = value(i);
-    } else if (arg == "--board") {
-      const std::string& name = value(i);
-      a.board = firmware::board_from_name(name);
-      if (!a.board)
-        throw UsageError{fmt::format("unknown board '{}' (sitl, qemu-an386, nano33ble)", name)};
-    } else if (arg == "--duration") {
-      const std::string& text = value(i);
-      char* end = nullptr;
-      const double d = std::strtod(text.c_str(), &end);
-      if (*end || !(d > 0)) throw UsageError{fmt::format("--duration needs seconds > 0, got '{}'", text)};
-      a.duration_s = d;
-    } else if (arg.starts_with("-")) {
-      throw UsageError{fmt::format("unknown option '{}'", arg)};
-    } else if (a.action.empty()) {
-      a.action = arg;
-    } else if (a.scenario.empty()) {
-      a.scenario = arg;
-    } else {
-      throw UsageError{fmt::format("one scenario expected, got a second: '{}'", arg)};
-    }
-  }
-  if (a.action != "build" && a.action != "sitl" && a.action != "pil")
-    throw UsageError{a.action.empty() ? "missing the action: build, sitl or pil"
-                                      : fmt::format("unknown action '{}' (build, sitl, pil)", a.action)};
-  if (a.scenario.empty()) throw UsageError{"missing SCENARIO"};
-  if (a.action == "build" && !a.board) throw UsageError{"build needs --board BOARD"};
-  if (a.action != "build" && a.board) throw UsageError{fmt::format("{} chooses its own board", a.action)};
-  if (a.action == "build" && a.duration_s) throw UsageError{"--duration is for sitl and pil"};
-  return a;
-}
 
 int build(const FirmwareArgs& a, const scenario::Scenario& sc) {
   const fs::path out = a.output.empty() ? fs::path("out") / a.scenario.stem() / "firmware" : a.output;
@@ -127,15 +82,53 @@ int fly(const FirmwareArgs& a, scenario::Scenario sc) {
   return exit_codes::ok;
 }
 
-}  // namespace
 
-int firmware_command(const Args& args) {
-  const FirmwareArgs a = parse(args);
+int firmware(const FirmwareArgs& a) {
   plugins::Registry registry = default_registry();
   const scenario::Scenario sc = scenario::load_scenario(a.scenario, registry);
-  for (const std::string& w : sc.warnings)
-    fmt::print(stderr, "gnclab: warning: {}: {}\n", sc.file.string(), w);
+  print_scenario_warnings(sc);
   return a.action == "build" ? build(a, sc) : fly(a, sc);
+}
+
+}  // namespace
+
+Action add_firmware_command(CLI::App& gnclab) {
+  CLI::App* cmd = gnclab.add_subcommand("firmware", "firmware image of a scenario for a board; fly it in the loop");
+  cmd->require_subcommand(1);
+  auto a = std::make_shared<FirmwareArgs>();
+  auto add_common = [&](CLI::App* action) {
+    action->add_option("SCENARIO", a->scenario, "the scenario file (.toml)")->required();
+    action->add_option("-o,--output", a->output, "output folder")->type_name("DIR");
+  };
+  CLI::App* build = cmd->add_subcommand("build", "build the image for BOARD");
+  build->footer(build_description);
+  add_common(build);
+  auto board = std::make_shared<std::string>();
+  build->add_option("--board", *board, "sitl, qemu-an386 or nano33ble")
+      ->type_name("BOARD")
+      ->required()
+      ->check(CLI::Validator(
+          [](std::string& name) -> std::string {
+            return firmware::board_from_name(name) ? "" : fmt::format("unknown board '{}' (sitl, qemu-an386, nano33ble)", name);
+          },
+          "", "board"));
+  const std::pair<const char*, const char*> flights[] = {
+      {"sitl", "build the sitl image and fly SCENARIO with it in the simulator's loop, in lockstep"},
+      {"pil", "build the qemu-an386 image and fly SCENARIO with it under QEMU in the loop (processor in "
+              "the loop); prints the instructions per flight step"}};
+  for (const auto& [name, what] : flights) {
+    CLI::App* fly = cmd->add_subcommand(name, what);
+    add_common(fly);
+    fly->add_option("--duration", a->duration_s, "fly only the first S seconds")
+        ->type_name("S")
+        ->check(seconds_up_to(max_duration_s));
+    fly->footer(fly_footer);
+  }
+  return [a, cmd, board] {
+    a->action = cmd->get_subcommands().front()->get_name();
+    if (a->action == "build") a->board = firmware::board_from_name(*board);
+    return firmware(*a);
+  };
 }
 
 }  // namespace gnc::cli

@@ -4,15 +4,15 @@
 #include "cli/commands.hpp"
 #include "common/json.hpp"
 
+#include <cmath>
+#include <memory>
+
 namespace gnc::cli {
 
-const char* const plugins_help = R"(usage: gnclab plugins [--json]
-
-Lists every plugin found (built-in folder, GNC_PLUGIN_PATH): id, kind, version, file, and each
-parameter with its type, default, unit, range and help. --json prints the same as a JSON array.
-)";
-
 namespace {
+
+// The version of --json's layout (CHANGELOG.md).
+constexpr int plugins_schema_version = 1;
 
 const char* type_name(gnc_param_type type) {
   switch (type) {
@@ -33,25 +33,24 @@ std::string shape(const gnc_param_spec& p) {
   return "";
 }
 
-std::string default_text(const gnc_param_spec& p, bool as_json) {
+std::string default_text(const gnc_param_spec& p) {
   switch (p.type) {
     case GNC_PARAM_BOOL: return p.default_number != 0 ? "true" : "false";
     case GNC_PARAM_STRING:
-      return as_json ? json::quote(p.default_string ? p.default_string : "")
-                     : fmt::format("\"{}\"", p.default_string ? p.default_string : "");
+      return fmt::format("\"{}\"", p.default_string ? p.default_string : "");
     case GNC_PARAM_REAL_ARRAY:
     case GNC_PARAM_MATRIX: {
       std::vector<std::string> rows;
       for (uint32_t r = 0; r < p.default_rows; ++r) {
         std::vector<std::string> cells;
         for (uint32_t c = 0; c < p.default_cols; ++c)
-          cells.push_back(json::number(p.default_array[r * p.default_cols + c]));
+          cells.push_back(fmt::format("{}", p.default_array[r * p.default_cols + c]));
         rows.push_back(fmt::format("[{}]", fmt::join(cells, ", ")));
       }
       if (p.type == GNC_PARAM_REAL_ARRAY) return rows.empty() ? "[]" : rows[0];
       return fmt::format("[{}]", fmt::join(rows, ", "));
     }
-    default: return json::number(p.default_number);
+    default: return fmt::format("{}", p.default_number);
   }
 }
 
@@ -70,8 +69,8 @@ std::string range_text(const gnc_param_spec& p) {
 void print_text(const std::vector<const plugins::Plugin*>& all) {
   for (const plugins::Plugin* plugin : all) {
     const gnc_plugin_descriptor& d = *plugin->descriptor;
-    fmt::print("{}  ({} {}, version {})\n  {}\n  file: {}\n", d.id, plugins::kind_name(d.kind),
-               d.name, d.version, d.description, plugin->file.string());
+    fmt::print("{}  ({} {}, version {}, ABI {}.{})\n  {}\n  file: {}\n", d.id, plugins::kind_name(d.kind),
+               d.name, d.version, GNC_ABI_MAJOR, plugin->abi_minor, d.description, plugin->file.string());
     if (d.kind == GNC_KIND_ESTIMATOR) {
       const char* fields[] = {"x", "y", "z", "phi", "theta", "psi", "vx", "vy", "vz", "p", "q", "r"};
       std::vector<std::string> written;
@@ -82,7 +81,7 @@ void print_text(const std::vector<const plugins::Plugin*>& all) {
     for (uint32_t i = 0; i < d.param_count; ++i) {
       const gnc_param_spec& p = d.params[i];
       fmt::print("    {:<22} {:<12} = {}{}{}\n", p.name, fmt::format("{}{}", type_name(p.type), shape(p)),
-                 default_text(p, false), *p.unit ? fmt::format(" {}", p.unit) : "",
+                 default_text(p), p.unit && *p.unit ? fmt::format(" {}", p.unit) : "",
                  range_text(p).empty() ? "" : fmt::format("  {}", range_text(p)));
       fmt::print("    {:<22} {}\n", "", p.help ? p.help : "");
     }
@@ -90,43 +89,74 @@ void print_text(const std::vector<const plugins::Plugin*>& all) {
   }
 }
 
+// The parameter's default as JSON: numbers under the JSON rule, arrays and matrices as arrays.
+json::Json default_json(const gnc_param_spec& p) {
+  switch (p.type) {
+    case GNC_PARAM_BOOL: return p.default_number != 0;
+    case GNC_PARAM_STRING: return p.default_string ? p.default_string : "";
+    case GNC_PARAM_INT: return int64_t(p.default_number);
+    case GNC_PARAM_REAL_ARRAY:
+    case GNC_PARAM_MATRIX: {
+      json::Json rows = json::Json::array();
+      for (uint32_t r = 0; r < p.default_rows; ++r) {
+        json::Json cells = json::Json::array();
+        for (uint32_t c = 0; c < p.default_cols; ++c) cells.push_back(json::number(p.default_array[r * p.default_cols + c]));
+        rows.push_back(std::move(cells));
+      }
+      if (p.type == GNC_PARAM_REAL_ARRAY) return rows.empty() ? json::Json::array() : rows[0];
+      return rows;
+    }
+    default: return json::number(p.default_number);
+  }
+}
+
 void print_json(const std::vector<const plugins::Plugin*>& all) {
-  std::vector<std::string> items;
+  json::Json plugins = json::Json::array();
   for (const plugins::Plugin* plugin : all) {
     const gnc_plugin_descriptor& d = *plugin->descriptor;
-    std::vector<std::string> params;
+    json::Json params = json::Json::array();
     for (uint32_t i = 0; i < d.param_count; ++i) {
       const gnc_param_spec& p = d.params[i];
-      params.push_back(fmt::format(
-          "{{\"name\": {}, \"type\": {}, \"rows\": {}, \"cols\": {}, \"default\": {}, \"unit\": {}, "
-          "\"min\": {}, \"max\": {}, \"choices\": {}, \"help\": {}}}",
-          json::quote(p.name), json::quote(type_name(p.type)), p.rows, p.cols, default_text(p, true),
-          json::quote(p.unit ? p.unit : ""), json::number(p.min_value), json::number(p.max_value),
-          p.choices ? json::quote(p.choices) : "null", json::quote(p.help ? p.help : "")));
+      params.push_back({{"name", p.name},
+                        {"type", type_name(p.type)},
+                        {"rows", p.rows},
+                        {"cols", p.cols},
+                        {"default", default_json(p)},
+                        {"unit", p.unit ? p.unit : ""},
+                        {"min", json::number(p.min_value)},
+                        {"max", json::number(p.max_value)},
+                        {"choices", p.choices ? json::Json(p.choices) : json::Json()},
+                        {"help", p.help ? p.help : ""}});
     }
-    items.push_back(fmt::format(
-        "  {{\"id\": {}, \"kind\": {}, \"name\": {}, \"version\": {}, \"description\": {}, "
-        "\"file\": {}, \"writes_state\": {}, \"parameters\": [{}]}}",
-        json::quote(d.id), json::quote(plugins::kind_name(d.kind)), json::quote(d.name),
-        json::quote(d.version), json::quote(d.description), json::quote(plugin->file.string()),
-        d.writes_state, fmt::join(params, ", ")));
+    plugins.push_back({{"id", d.id},
+                       {"kind", plugins::kind_name(d.kind)},
+                       {"name", d.name},
+                       {"version", d.version},
+                       {"description", d.description},
+                       {"file", plugin->file.string()},
+                       {"abi", fmt::format("{}.{}", GNC_ABI_MAJOR, plugin->abi_minor)},
+                       {"writes_state", d.writes_state},
+                       {"parameters", std::move(params)}});
   }
-  fmt::print("[\n{}\n]\n", fmt::join(items, ",\n"));
+  fmt::print("{}", json::dump({{"schema_version", plugins_schema_version}, {"plugins", std::move(plugins)}}));
 }
 
 }  // namespace
 
-int plugins_command(const Args& args) {
-  bool as_json = false;
-  for (const std::string& a : args) {
-    if (a == "--json") as_json = true;
-    else throw UsageError{fmt::format("unknown argument '{}'", a)};
-  }
-  const plugins::Registry registry = default_registry();
-  const std::vector<const plugins::Plugin*> all = registry.all();
-  if (as_json) print_json(all);
-  else print_text(all);
-  return exit_codes::ok;
+Action add_plugins_command(CLI::App& gnclab) {
+  CLI::App* cmd = gnclab.add_subcommand("plugins", "list every plugin found, with its parameters");
+  cmd->footer(
+      "Lists every plugin found (built-in folder, GNC_PLUGIN_PATH): id, kind, version, file, and each\n"
+      "parameter with its type, default, unit, range and help.");
+  auto as_json = std::make_shared<bool>(false);
+  cmd->add_flag("--json", *as_json, "the same as JSON: {\"schema_version\": N, \"plugins\": [...]}");
+  return [as_json] {
+    const plugins::Registry registry = default_registry();
+    const std::vector<const plugins::Plugin*> all = registry.all();
+    if (*as_json) print_json(all);
+    else print_text(all);
+    return exit_codes::ok;
+  };
 }
 
 }  // namespace gnc::cli

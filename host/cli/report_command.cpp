@@ -1,6 +1,7 @@
 // gnclab report RUN_DIR: the HTML report of one run's output folder.
 #include <filesystem>
 #include <fmt/format.h>
+#include <memory>
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
@@ -11,15 +12,12 @@ namespace gnc::cli {
 
 namespace fs = std::filesystem;
 
-const char* const report_help = R"(usage: gnclab report RUN_DIR [-o FILE.html]
-
-Writes one self-contained HTML file (default RUN_DIR/report.html) from the output folder of
+constexpr const char* report_description = R"(Writes one self-contained HTML file (default RUN_DIR/report.html) from the output folder of
 'gnclab run': the run's status and metrics (metrics.json), the thesis's plots of log.csv
 (position, XY trajectory, velocity, attitude, angular rate, estimation error, control and
 motor output, plugin debug signals; truth, estimate, reference) and the scenario text when
 the scenario file is still where the run read it. The file opens from disk without network:
-drag to zoom, double-click to reset, click a legend entry to hide or show a curve.
-)";
+drag to zoom, double-click to reset, click a legend entry to hide or show a curve.)";
 
 namespace {
 
@@ -29,23 +27,7 @@ std::string read_text(const fs::path& file) {
   return std::move(*text);
 }
 
-}  // namespace
-
-int report_command(const Args& args) {
-  fs::path run_dir, output;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "-o" || args[i] == "--output") {
-      if (i + 1 >= args.size()) throw UsageError{fmt::format("{} needs a file name", args[i])};
-      output = args[++i];
-    } else if (args[i].starts_with("-")) {
-      throw UsageError{fmt::format("unknown option '{}'", args[i])};
-    } else if (run_dir.empty()) {
-      run_dir = args[i];
-    } else {
-      throw UsageError{fmt::format("one RUN_DIR expected, got a second: '{}'", args[i])};
-    }
-  }
-  if (run_dir.empty()) throw UsageError{"missing RUN_DIR"};
+int report(const fs::path& run_dir, fs::path output) {
   std::error_code ec;
   if (!fs::is_directory(run_dir, ec))
     throw Error(fmt::format("'{}' is not a folder; give the output folder of 'gnclab run'", run_dir.string()));
@@ -80,6 +62,18 @@ int report_command(const Args& args) {
   report::write_report(input, output);
   fmt::print("wrote {}\n", output.string());
   return exit_codes::ok;
+}
+
+}  // namespace
+
+Action add_report_command(CLI::App& gnclab) {
+  CLI::App* cmd = gnclab.add_subcommand("report", "one self-contained HTML report of a run: plots, metrics, scenario");
+  cmd->footer(report_description);
+  auto run_dir = std::make_shared<fs::path>();
+  auto output = std::make_shared<fs::path>();
+  cmd->add_option("RUN_DIR", *run_dir, "the output folder of gnclab run")->required();
+  cmd->add_option("-o,--output", *output, "the HTML file (default RUN_DIR/report.html)")->type_name("FILE.html");
+  return [run_dir, output] { return report(*run_dir, *output); };
 }
 
 }  // namespace gnc::cli

@@ -3,12 +3,13 @@
 #include <fmt/std.h>
 #include <complex>
 #include <algorithm>
-#include <fstream>
+#include <memory>
 #include <optional>
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "common/json.hpp"
+#include "common/text_file.hpp"
 #include "compare/monte_carlo.hpp"
 #include "compare/plan.hpp"
 #include "run/flight_computer.hpp"
@@ -21,34 +22,27 @@ namespace gnc::cli {
 
 namespace fs = std::filesystem;
 
-const char* const run_help = R"(usage: gnclab run SCENARIO [-o DIR] [--variant NAME] [--seed N] [--no-log]
-
-Flies SCENARIO and prints its metrics. Writes into DIR (default: out/<scenario name>, and
+constexpr const char* run_description = R"(Flies SCENARIO and prints its metrics. Writes into DIR (default: out/<scenario name>, and
 out/<scenario name>/<variant>/seed_<n> for a variant):
   log.csv        one row per flight-computer tick: time, truth, estimate, reference, command,
                  motor thrusts, sensor readings, plugin debug signals
-  metrics.json   the metrics, the run's status and why it ended early (if it did)
-  --seed N       fly seed N instead of simulation.seed (or the first [monte_carlo] seed)
-  --variant NAME fly one [[variant]] of a compare scenario; with --seed, the very run `gnclab
-                 compare` flies for that variant and seed, its dispersion draw included (the
-                 logs are identical). Without --variant, a scenario with variants is refused.
-  --no-log       no log.csv (as [output] log = false): metrics only
+  metrics.json   the metrics, the run's status and why it ended early (if it did))";
+constexpr const char* run_footer = R"(With --variant and --seed, the very run `gnclab compare` flies for that variant and seed, its
+dispersion draw included (the logs are identical). Without --variant, a scenario with variants
+is refused.
 Exit code 0 when the flight ran to the end, 3 when it ended early (crash, plugin failure,
-NaN), 1 for bad input.
-)";
+NaN), 1 for bad input, 2 for a bad command line.)";
 
-const char* const check_help = R"(usage: gnclab check SCENARIO [--design]
-
-Loads and validates SCENARIO and the plugins it selects (their parameters included, and
+constexpr const char* check_description = R"(Loads and validates SCENARIO and the plugins it selects (their parameters included, and
 their init run) without flying it; every [[variant]] of a compare scenario too. Prints a
-one-line summary per variant; exit code 0 when valid, 1 with the first error otherwise.
-  --design   also print the design of the scenario's LQR controllers (gnclab.lqr_inner,
-             gnclab.lqr_full): the gain K, computed from its Q and R exactly as the plugin does
-             at init, and the closed-loop eigenvalues of the hover model
-)";
+one-line summary per variant; exit code 0 when valid, 1 with the first error otherwise.)";
 
 plugins::Registry default_registry() {
   plugins::Registry registry;
+  // A library that cannot be used is named once and disables nothing else.
+  registry.on_skip([](const plugins::SkippedLibrary& s) {
+    fmt::print(stderr, "gnclab: warning: skipped {}\n", s.reason);
+  });
   const std::vector<fs::path> folders = plugins::default_plugin_folders();
   for (std::size_t i = 0; i < folders.size(); ++i) {
     try {
@@ -60,6 +54,10 @@ plugins::Registry default_registry() {
   return registry;
 }
 
+void print_scenario_warnings(const scenario::Scenario& sc) {
+  for (const std::string& w : sc.warnings) fmt::print(stderr, "gnclab: warning: {}: {}\n", sc.file.string(), w);
+}
+
 namespace {
 
 struct RunArgs {
@@ -69,34 +67,6 @@ struct RunArgs {
   std::optional<uint64_t> seed;
   bool no_log = false;
 };
-
-RunArgs parse_run_args(const Args& args, bool allow_run_options) {
-  RunArgs r;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const bool has_value = i + 1 < args.size();
-    if (allow_run_options && (args[i] == "-o" || args[i] == "--output")) {
-      if (!has_value) throw UsageError{fmt::format("{} needs a folder", args[i])};
-      r.output = args[++i];
-    } else if (allow_run_options && args[i] == "--variant") {
-      if (!has_value) throw UsageError{"--variant needs a variant name"};
-      r.variant = args[++i];
-    } else if (allow_run_options && args[i] == "--seed") {
-      if (!has_value) throw UsageError{"--seed needs a seed"};
-      r.seed = parse_count("--seed", args[i + 1]);
-      ++i;
-    } else if (allow_run_options && args[i] == "--no-log") {
-      r.no_log = true;
-    } else if (args[i].starts_with("-")) {
-      throw UsageError{fmt::format("unknown option '{}'", args[i])};
-    } else if (r.scenario.empty()) {
-      r.scenario = args[i];
-    } else {
-      throw UsageError{fmt::format("one scenario expected, got a second: '{}'", args[i])};
-    }
-  }
-  if (r.scenario.empty()) throw UsageError{"missing SCENARIO"};
-  return r;
-}
 
 void print_metrics(const run::RunResult& result) {
   const std::vector<run::Figure> figs = run::figures(result.metrics);
@@ -110,30 +80,16 @@ void print_metrics(const run::RunResult& result) {
 
 void write_metrics_json(const fs::path& file, const scenario::Scenario& sc,
                         const run::RunResult& result) {
-  std::string text = "{\n";
-  text += fmt::format("  \"scenario\": {},\n", json::quote(sc.file.string()));
-  text += fmt::format("  \"name\": {},\n", json::quote(sc.name));
-  text += fmt::format("  \"seed\": {},\n", sc.simulation.seed);
-  text += fmt::format("  \"status\": {},\n", json::quote(run::status_name(result.status)));
-  text += fmt::format("  \"message\": {},\n", json::quote(result.message));
-  text += fmt::format("  \"end_time_s\": {},\n", json::number(result.end_time_s));
-  text += fmt::format("  \"ticks\": {},\n", result.ticks);
-  text += "  \"metrics\": {\n";
-  const std::vector<run::Figure> figs = run::figures(result.metrics);
-  for (std::size_t i = 0; i < figs.size(); ++i)
-    text += fmt::format("    {}: {{\"value\": {}, \"unit\": {}}}{}\n", json::quote(figs[i].name),
-                        json::number(figs[i].value), json::quote(figs[i].unit),
-                        i + 1 < figs.size() ? "," : "");
-  text += "  }\n}\n";
-  std::ofstream out(file);
-  out << text;
-  if (!out) throw Error(fmt::format("cannot write '{}'; check the output folder", file.string()));
-}
-
-}  // namespace
-
-static void print_warnings(const scenario::Scenario& sc) {
-  for (const std::string& w : sc.warnings) fmt::print(stderr, "gnclab: warning: {}: {}\n", sc.file.string(), w);
+  const json::Json doc = {{"schema_version", run::metrics_schema_version},
+                          {"scenario", sc.file.string()},
+                          {"name", sc.name},
+                          {"seed", sc.simulation.seed},
+                          {"status", run::status_name(result.status)},
+                          {"message", result.message},
+                          {"end_time_s", json::number(result.end_time_s)},
+                          {"ticks", result.ticks},
+                          {"metrics", run::figures_json(run::figures(result.metrics))}};
+  write_text_file(file, json::dump(doc));
 }
 
 // The scenario one run flies: the file's only scenario, or one of its [[variant]]s, for a seed
@@ -169,12 +125,11 @@ OneRun select_run(const RunArgs& a, plugins::Registry& registry) {
           has_variants ? fs::path(chosen->folder) / fmt::format("seed_{}", seed) : fs::path()};
 }
 
-int run_command(const Args& args) {
-  const RunArgs a = parse_run_args(args, true);
+int run(const RunArgs& a) {
   plugins::Registry registry = default_registry();
   const OneRun one = select_run(a, registry);
   const scenario::Scenario& sc = one.scenario;
-  print_warnings(sc);
+  print_scenario_warnings(sc);
 
   const fs::path out_dir = !a.output.empty() ? a.output
                                              : fs::path("out") / a.scenario.stem() / one.variant_folder;
@@ -191,7 +146,7 @@ int run_command(const Args& args) {
     fs::remove(out_dir / "log.csv", ec);  // not an earlier run's log beside this run's metrics
   }
   const run::RunResult result = run::simulate(sc, log.get());
-  for (const std::string& w : result.plugin_warnings) fmt::print(stderr, "gnclab: warning: {}\n", w);
+  for (const std::string& m : result.plugin_warnings) fmt::print(stderr, "gnclab: {}\n", m);
   write_metrics_json(out_dir / "metrics.json", sc, result);
 
   fmt::print("{}{}: {} after {:.3f} s ({} flight ticks)\n", sc.name,
@@ -206,7 +161,6 @@ int run_command(const Args& args) {
   return exit_codes::ok;
 }
 
-namespace {
 
 // K and the closed-loop eigenvalues of an LQR controller slot, as the plugin computes them.
 void print_lqr_design(const scenario::PluginChoice& choice, const gnc_vehicle& vehicle) {
@@ -238,13 +192,9 @@ void print_lqr_design(const scenario::PluginChoice& choice, const gnc_vehicle& v
     fmt::print("  {:+.5f} {:+.5f}i\n", e.real(), e.imag());
 }
 
-}  // namespace
 
-int check_command(const Args& args) {
-  bool design = false;
-  Args rest;
-  for (const std::string& a : args) (a == "--design" ? design = true : (rest.push_back(a), false));
-  const RunArgs a = parse_run_args(rest, false);
+int check(const fs::path& scenario_file, bool design) {
+  const RunArgs a{scenario_file, {}, {}, {}, false};
   plugins::Registry registry = default_registry();
   const compare::Plan plan = compare::load_plan({a.scenario}, std::nullopt, registry);
   for (const compare::Variant& variant : plan.variants) {
@@ -252,7 +202,7 @@ int check_command(const Args& args) {
     const std::string what = variant.from_variant_table
                                  ? fmt::format("{} variant '{}'", a.scenario.string(), variant.name)
                                  : a.scenario.string();
-    print_warnings(sc);
+    print_scenario_warnings(sc);
     // Initialising the plugins is part of checking: an init failure (an LQR design that does
     // not exist, a bad schedule row) is the scenario's error too.
     std::unique_ptr<run::FlightComputer> computer;
@@ -262,7 +212,7 @@ int check_command(const Args& args) {
       if (!variant.from_variant_table) throw;
       throw Error(fmt::format("variant '{}': {}", variant.name, e.what()));
     }
-    for (const std::string& w : computer->warnings()) fmt::print(stderr, "gnclab: warning: {}\n", w);
+    for (const std::string& w : computer->warnings()) fmt::print(stderr, "gnclab: {}\n", w);
     std::string chain;
     for (const scenario::PluginChoice& n : sc.navigation)
       chain += fmt::format("{}{}", chain.empty() ? "" : " -> ", n.plugin->descriptor->id);
@@ -280,6 +230,35 @@ int check_command(const Args& args) {
     fmt::print("{}: Monte Carlo over {} seeds{}\n", a.scenario.string(), plan.monte_carlo.seeds.size(),
                plan.monte_carlo.dispersion.any() ? " with dispersions" : "");
   return exit_codes::ok;
+}
+
+}  // namespace
+
+Action add_run_command(CLI::App& gnclab) {
+  CLI::App* cmd = gnclab.add_subcommand("run", "fly a scenario: log, metrics table and metrics.json");
+  cmd->footer(fmt::format("{}\n\n{}", run_description, run_footer));
+  auto a = std::make_shared<RunArgs>();
+  cmd->add_option("SCENARIO", a->scenario, "the scenario file (.toml)")->required();
+  cmd->add_option("-o,--output", a->output, "output folder")->type_name("DIR");
+  cmd->add_option("--variant", a->variant, "fly one [[variant]] of a compare scenario")->type_name("NAME");
+  cmd->add_option("--seed", a->seed, "fly seed N instead of simulation.seed (or the first [monte_carlo] seed)")
+      ->type_name("N")
+      ->check(non_negative_integer);
+  cmd->add_flag("--no-log", a->no_log, "no log.csv (as [output] log = false): metrics only");
+  return [a] { return run(*a); };
+}
+
+Action add_check_command(CLI::App& gnclab) {
+  CLI::App* cmd = gnclab.add_subcommand("check", "validate a scenario (and the plugins it selects) without flying");
+  cmd->footer(check_description);
+  auto scenario_file = std::make_shared<fs::path>();
+  auto design = std::make_shared<bool>(false);
+  cmd->add_option("SCENARIO", *scenario_file, "the scenario file (.toml)")->required();
+  cmd->add_flag("--design", *design,
+                "also print the design of the scenario's LQR controllers (gnclab.lqr_inner, gnclab.lqr_full): "
+                "the gain K, computed from its Q and R exactly as the plugin does at init, and the "
+                "closed-loop eigenvalues of the hover model");
+  return [scenario_file, design] { return check(*scenario_file, *design); };
 }
 
 }  // namespace gnc::cli

@@ -1,7 +1,14 @@
 #include "common/text_file.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <fmt/format.h>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
+
+#include "common/error.hpp"
 
 namespace gnc {
 
@@ -12,6 +19,33 @@ std::optional<std::string> read_text_file(const std::filesystem::path& file) {
   text << in.rdbuf();
   if (in.bad()) return std::nullopt;
   return std::move(text).str();
+}
+
+void write_text_file(const std::filesystem::path& file, std::string_view text) {
+  // The process id keeps two writers (two processes of one compare) off each other's file.
+  const std::filesystem::path temporary = file.string() + fmt::format(".partial-{}", ::getpid());
+  const auto fail = [&](const char* what, int error) {
+    ::unlink(temporary.c_str());
+    throw Error(fmt::format("cannot write '{}': {} ({}); check the folder and the free space",
+                            file.string(), std::strerror(error), what));
+  };
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int error = errno;
+    throw Error(fmt::format("cannot write '{}': {}; check the folder", file.string(), std::strerror(error)));
+  }
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int error = n < 0 ? errno : EIO;
+      ::close(fd);
+      fail("write", error);
+    }
+    done += std::size_t(n);
+  }
+  if (::close(fd) != 0) fail("close", errno);
+  if (::rename(temporary.c_str(), file.c_str()) != 0) fail("rename", errno);
 }
 
 }  // namespace gnc

@@ -10,7 +10,6 @@
 
 #include "common/error.hpp"
 #include "common/json.hpp"
-#include "common/json_reader.hpp"
 #include "common/text_file.hpp"
 #include "compare/fingerprint.hpp"
 
@@ -34,44 +33,29 @@ bool parse_number(std::string_view text, T& value) {
   return error == std::errc{} && end == text.data() + text.size();
 }
 
-std::string quoted_or_null(const std::optional<std::string>& text) {
-  return text ? json::quote(*text) : "null";
-}
-
 // metrics.json of one run: the fields of `gnclab run`'s metrics.json plus the variant, the
 // outcome and the seed's draw. `result` is null for a run that gave no result.
 void write_metrics_json(const fs::path& file, const Plan& plan, const RunOutcome& run,
                         const run::RunResult* result) {
   const Variant& v = plan.variants[run.variant];
-  std::string text = "{\n";
-  text += fmt::format("  \"variant\": {},\n", json::quote(v.name));
-  text += fmt::format("  \"scenario\": {},\n", json::quote(v.scenario.file.string()));
-  text += fmt::format("  \"name\": {},\n", json::quote(v.scenario.name));
-  text += fmt::format("  \"seed\": {},\n", run.seed);
-  text += fmt::format("  \"fingerprint\": {},\n", json::quote(run.fingerprint));
-  text += fmt::format("  \"outcome\": {},\n", json::quote(outcome_name(run.outcome)));
-  text += fmt::format("  \"status\": {},\n",
-                      quoted_or_null(result ? std::optional<std::string>(run::status_name(result->status))
-                                            : std::nullopt));
-  text += fmt::format("  \"message\": {},\n", json::quote(run.message));
-  text += fmt::format("  \"end_time_s\": {},\n", json::number(run.end_time_s));
-  text += fmt::format("  \"ticks\": {},\n", run.ticks);
-  text += "  \"draw\": {";
-  const auto draw_list = draw_values(plan.monte_carlo.dispersion, draw(plan.monte_carlo.dispersion, run.seed));
-  for (std::size_t i = 0; i < draw_list.size(); ++i)
-    text += fmt::format("{}{}: {}", i ? ", " : "", json::quote(draw_list[i].first),
-                        json::number(draw_list[i].second));
-  text += "},\n  \"metrics\": {\n";
-  for (std::size_t i = 0; i < run.figures.size(); ++i) {
-    const run::Figure& f = run.figures[i];
-    text += fmt::format("    {}: {{\"value\": {}, \"unit\": {}}}{}\n", json::quote(f.name),
-                        json::number(f.value), json::quote(f.unit),
-                        i + 1 < run.figures.size() ? "," : "");
-  }
-  text += "  }\n}\n";
-  std::ofstream out(file);
-  out << text;
-  if (!out) throw Error(fmt::format("cannot write '{}'; check the output folder", file.string()));
+  json::Json draw_json = json::Json::object();
+  for (const auto& [name, value] : draw_values(plan.monte_carlo.dispersion, draw(plan.monte_carlo.dispersion, run.seed)))
+    draw_json[name] = json::number(value);
+  const json::Json doc = {
+      {"schema_version", run::metrics_schema_version},
+      {"variant", v.name},
+      {"scenario", v.scenario.file.string()},
+      {"name", v.scenario.name},
+      {"seed", run.seed},
+      {"fingerprint", run.fingerprint},
+      {"outcome", outcome_name(run.outcome)},
+      {"status", result ? json::Json(run::status_name(result->status)) : json::Json()},
+      {"message", run.message},
+      {"end_time_s", json::number(run.end_time_s)},
+      {"ticks", run.ticks},
+      {"draw", std::move(draw_json)},
+      {"metrics", run::figures_json(run.figures)}};
+  write_text_file(file, json::dump(doc));
 }
 
 Outcome from_status(run::RunStatus status) {
@@ -241,28 +225,30 @@ namespace {
 bool keep_earlier(const Plan& plan, RunOutcome& run) {
   const std::optional<std::string> text = read_text_file(run.folder / "metrics.json");
   if (!text) return false;
-  json::Value doc;
+  json::Json doc;
   try {
     doc = json::parse(*text);
   } catch (const Error&) {
     return false;  // cut short (a killed compare): fly it again
   }
-  using Type = json::Value::Type;
+  if (!doc.is_object()) return false;
   const auto string_of = [&](const char* key) -> std::optional<std::string> {
-    const json::Value* v = doc.find(key);
-    return v && v->type == Type::string ? std::optional(v->string) : std::nullopt;
+    const auto it = doc.find(key);
+    return it != doc.end() && it->is_string() ? std::optional(it->get<std::string>()) : std::nullopt;
   };
   const auto number_of = [&](const char* key) -> std::optional<double> {
-    const json::Value* v = doc.find(key);
-    return v && v->type == Type::number ? std::optional(v->number) : std::nullopt;
+    const auto it = doc.find(key);
+    return it != doc.end() ? json::to_number(*it) : std::nullopt;
   };
   const std::optional<std::string> fingerprint = string_of("fingerprint"), outcome = string_of("outcome"),
                                    message = string_of("message");
   const std::optional<double> end_time = number_of("end_time_s"), ticks = number_of("ticks");
-  const json::Value* metrics = doc.find("metrics");
+  const auto metrics = doc.find("metrics");
+  std::optional<std::vector<run::Figure>> figures;
+  if (metrics != doc.end()) figures = run::figures_from_json(*metrics);
   if (run.fingerprint.empty() || fingerprint != run.fingerprint || !outcome || !message ||
-      !end_time || !ticks || !(*ticks >= 0 && *ticks <= 4294967295.0) || !metrics ||
-      metrics->type != Type::object)
+      !end_time || !ticks || !(*ticks >= 0 && *ticks <= 4294967295.0) || !figures ||
+      !doc.contains("schema_version") || doc["schema_version"] != run::metrics_schema_version)
     return false;
   // The simulator's own outcomes repeat; a signal, timeout or interrupt may not.
   const std::optional<Outcome> simulated = simulator_outcome(*outcome);
@@ -273,19 +259,12 @@ bool keep_earlier(const Plan& plan, RunOutcome& run) {
     const auto size = fs::file_size(log, error);
     if (error || size == 0) return false;  // an empty log: cut off before it was written
   }
-  std::vector<run::Figure> figures;
-  for (std::size_t i = 0; i < metrics->items.size(); ++i) {
-    const json::Value* value = metrics->items[i].find("value");
-    const json::Value* unit = metrics->items[i].find("unit");
-    if (!value || value->type != Type::number || !unit || unit->type != Type::string) return false;
-    figures.push_back({metrics->keys[i], value->number, unit->string});
-  }
   if (!plan.variants[run.variant].scenario.output.log) fs::remove(log, error);  // --no-log now
   run.outcome = *simulated;
   run.message = one_line(*message);  // as a fresh run's message reaches the parent
   run.end_time_s = *end_time;
   run.ticks = uint32_t(*ticks);
-  run.figures = std::move(figures);
+  run.figures = std::move(*figures);
   run.kept = true;
   return true;
 }

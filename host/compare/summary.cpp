@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
-#include <fstream>
 #include <limits>
 
 #include "common/error.hpp"
 #include "common/json.hpp"
+#include "common/text_file.hpp"
 
 namespace gnc::compare {
 namespace {
@@ -78,9 +78,14 @@ std::string short_number(double value) {
   return fmt::format("{:.4g}", value);
 }
 
+// The CSV rule (host/compare/README.md): shortest round-trip; NaN empty; "inf", "-inf".
 std::string exact_number(double value) {
   if (std::isnan(value)) return "";
-  return fmt::format("{}", value);  // shortest round-trip; "inf" for infinity
+  return fmt::format("{}", value);
+}
+
+std::string exact_figure(const run::Figure& figure) {
+  return run::never_happened(figure) ? "never" : exact_number(figure.value);
 }
 
 std::string csv_field(const std::string& text) {
@@ -135,23 +140,11 @@ std::string render(const std::vector<std::vector<std::string>>& rows, std::size_
   return render(rows, left, column_widths(rows));
 }
 
-std::string json_list(const std::vector<std::string>& items) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
-  return out + "]";
-}
-
-void write_file(const std::filesystem::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-  if (!out) throw Error(fmt::format("cannot write '{}'; check the output folder", file.string()));
-}
-
 }  // namespace
 
 Better figure_better(const std::string& name) {
-  if (name == "flown") return Better::higher;
-  if (name == "recovery_entered" || name == "shutdown") return Better::none;
+  if (name == "flown" || name == "mission_completed" || name == "goals_reached") return Better::higher;
+  if (name == "recovery_entered" || name == "shutdown" || name == "goal_count") return Better::none;
   return Better::lower;
 }
 
@@ -260,15 +253,16 @@ std::string format_markdown(const Summary& summary) {
 }
 
 std::string format_summary_csv(const Summary& summary) {
-  std::string csv = "variant,figure,unit,count,mean,std,min,max,worst,best_mean,best_std,best_worst\n";
+  std::string csv = "variant,figure,unit,count,mean,std,min,max,worst,best_mean,best_std,best_worst,schema_version\n";
   for (const VariantSummary& v : summary.variants)
     for (std::size_t f = 0; f < summary.figures.size(); ++f) {
       const Statistics& s = v.statistics[f];
-      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(v.name),
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(v.name),
                          summary.figures[f].name, csv_field(summary.figures[f].unit),
                          s.count, exact_number(s.mean), exact_number(s.std),
                          exact_number(s.min), exact_number(s.max), exact_number(s.worst),
-                         int(v.best[f][0]), int(v.best[f][1]), int(v.best[f][2]));
+                         int(v.best[f][0]), int(v.best[f][1]), int(v.best[f][2]),
+                         csv_schema_version);
     }
   return csv;
 }
@@ -276,51 +270,57 @@ std::string format_summary_csv(const Summary& summary) {
 std::string format_summary_json(const Summary& summary, const Plan& plan,
                                 const std::vector<RunOutcome>& runs) {
   const Dispersion& d = plan.monte_carlo.dispersion;
-  std::vector<std::string> seeds, figures, variants, run_items;
-  for (uint64_t s : plan.monte_carlo.seeds) seeds.push_back(fmt::format("{}", s));
+  json::Json figures = json::Json::array(), variants = json::Json::array(), run_items = json::Json::array();
   for (const FigureInfo& f : summary.figures)
-    figures.push_back(fmt::format("{{\"name\": {}, \"unit\": {}, \"better\": {}}}",
-                                  json::quote(f.name), json::quote(f.unit),
-                                  json::quote(better_names[int(f.better)])));
+    figures.push_back({{"name", f.name}, {"unit", f.unit}, {"better", better_names[int(f.better)]}});
   for (std::size_t i = 0; i < summary.variants.size(); ++i) {
     const VariantSummary& v = summary.variants[i];
-    std::vector<std::string> stats;
+    json::Json stats = json::Json::object();
     for (std::size_t f = 0; f < summary.figures.size(); ++f) {
       const Statistics& s = v.statistics[f];
-      std::vector<std::string> best;
+      json::Json best = json::Json::array();
       for (int column = 0; column < 3; ++column)
-        if (v.best[f][column]) best.push_back(json::quote(column_names[column]));
-      stats.push_back(fmt::format(
-          "{}: {{\"count\": {}, \"mean\": {}, \"std\": {}, \"min\": {}, \"max\": {}, \"worst\": {}, "
-          "\"best\": {}}}",
-          json::quote(summary.figures[f].name), s.count, json::number(s.mean), json::number(s.std),
-          json::number(s.min), json::number(s.max), json::number(s.worst), json_list(best)));
+        if (v.best[f][column]) best.push_back(column_names[column]);
+      stats[summary.figures[f].name] = {
+          {"count", s.count},          {"mean", json::number(s.mean)}, {"std", json::number(s.std)},
+          {"min", json::number(s.min)}, {"max", json::number(s.max)},   {"worst", json::number(s.worst)},
+          {"best", std::move(best)}};
     }
     const Counts& c = v.counts;
-    variants.push_back(fmt::format(
-        "{{\"name\": {}, \"folder\": {}, \"scenario\": {}, \"runs\": {}, \"completed\": {}, "
-        "\"crashed\": {}, \"failed\": {}, \"signalled\": {}, \"timed_out\": {}, "
-        "\"interrupted\": {},\n     \"figures\": {{\n      {}}}}}",
-        json::quote(v.name), json::quote(plan.variants[i].folder),
-        json::quote(plan.variants[i].scenario.file.string()), c.runs, c.completed, c.crashed,
-        c.failed, c.signalled, c.timed_out, c.interrupted, fmt::join(stats, ",\n      ")));
+    variants.push_back({{"name", v.name},
+                        {"folder", plan.variants[i].folder},
+                        {"scenario", plan.variants[i].scenario.file.string()},
+                        {"runs", c.runs},
+                        {"completed", c.completed},
+                        {"crashed", c.crashed},
+                        {"failed", c.failed},
+                        {"signalled", c.signalled},
+                        {"timed_out", c.timed_out},
+                        {"interrupted", c.interrupted},
+                        {"figures", std::move(stats)}});
   }
   for (const RunOutcome& r : runs)
-    run_items.push_back(fmt::format(
-        "{{\"variant\": {}, \"seed\": {}, \"outcome\": {}, \"message\": {}, \"end_time_s\": {}, "
-        "\"ticks\": {}, \"folder\": {}}}",
-        json::quote(plan.variants[r.variant].name), r.seed, json::quote(outcome_name(r.outcome)),
-        json::quote(r.message), json::number(r.end_time_s), r.ticks,
-        json::quote(r.folder.string())));
-  return fmt::format(
-      "{{\n  \"schema\": \"gnclab.compare.summary/1\",\n  \"seeds\": {},\n"
-      "  \"dispersion\": {{\"mass_rel\": {}, \"inertia_rel\": {}, \"motor_strength_rel\": {}, "
-      "\"initial_position_m\": [{}, {}, {}]}},\n"
-      "  \"figures\": [\n    {}\n  ],\n  \"variants\": [\n    {}\n  ],\n  \"runs\": [\n    {}\n  ]\n}}\n",
-      json_list(seeds), json::number(d.mass_rel), json::number(d.inertia_rel),
-      json::number(d.motor_strength_rel), json::number(d.initial_position_m[0]),
-      json::number(d.initial_position_m[1]), json::number(d.initial_position_m[2]),
-      fmt::join(figures, ",\n    "), fmt::join(variants, ",\n    "), fmt::join(run_items, ",\n    "));
+    run_items.push_back({{"variant", plan.variants[r.variant].name},
+                         {"seed", r.seed},
+                         {"outcome", outcome_name(r.outcome)},
+                         {"message", r.message},
+                         {"end_time_s", json::number(r.end_time_s)},
+                         {"ticks", r.ticks},
+                         {"folder", r.folder.string()}});
+  const json::Json doc = {
+      {"schema_version", summary_schema_version},
+      {"seeds", plan.monte_carlo.seeds},
+      {"dispersion",
+       {{"mass_rel", json::number(d.mass_rel)},
+        {"inertia_rel", json::number(d.inertia_rel)},
+        {"motor_strength_rel", json::number(d.motor_strength_rel)},
+        {"initial_position_m",
+         {json::number(d.initial_position_m[0]), json::number(d.initial_position_m[1]),
+          json::number(d.initial_position_m[2])}}}},
+      {"figures", std::move(figures)},
+      {"variants", std::move(variants)},
+      {"runs", std::move(run_items)}};
+  return json::dump(doc);
 }
 
 std::string format_runs_csv(const Plan& plan, const std::vector<RunOutcome>& runs) {
@@ -331,16 +331,17 @@ std::string format_runs_csv(const Plan& plan, const std::vector<RunOutcome>& run
   const auto add = [&csv](const std::string& field) { (csv += ',') += field; };
   for (const auto& [name, value] : draw_values(d, Draw{})) add(name);
   for (const FigureInfo& f : figures) add(column_name(f));
-  csv += ",message\n";
+  csv += ",message,schema_version\n";
   for (const RunOutcome& r : runs) {
     csv += fmt::format("{},{},{},{},{}", csv_field(plan.variants[r.variant].name), r.seed,
                        outcome_name(r.outcome), exact_number(r.end_time_s), r.ticks);
     for (const auto& [name, value] : draw_values(d, draw(d, r.seed))) add(exact_number(value));
     for (const FigureInfo& f : figures) {
       const run::Figure* figure = find_figure(r, f.name);
-      add(figure ? exact_number(figure->value) : std::string());
+      add(figure ? exact_figure(*figure) : std::string());
     }
     add(csv_field(r.message));
+    add(std::to_string(csv_schema_version));
     csv += '\n';
   }
   return csv;
@@ -363,10 +364,10 @@ std::string format_failures(const Plan& plan, const std::vector<RunOutcome>& run
 
 void write_summary_files(const std::filesystem::path& folder, const Summary& summary,
                          const Plan& plan, const std::vector<RunOutcome>& runs) {
-  write_file(folder / "summary.csv", format_summary_csv(summary));
-  write_file(folder / "summary.json", format_summary_json(summary, plan, runs));
-  write_file(folder / "summary.md", format_markdown(summary));
-  write_file(folder / "runs.csv", format_runs_csv(plan, runs));
+  write_text_file(folder / "summary.csv", format_summary_csv(summary));
+  write_text_file(folder / "summary.json", format_summary_json(summary, plan, runs));
+  write_text_file(folder / "summary.md", format_markdown(summary));
+  write_text_file(folder / "runs.csv", format_runs_csv(plan, runs));
 }
 
 }  // namespace gnc::compare

@@ -14,6 +14,11 @@
 
 namespace gnc::compare {
 
+// Versions of the outputs' layouts (CHANGELOG.md): summary.json's `schema_version` member, and
+// the last column of runs.csv and summary.csv.
+constexpr int summary_schema_version = 2;  // 1 was "schema": "gnclab.compare.summary/1"
+constexpr int csv_schema_version = 1;
+
 // Statistics of one figure over a variant's completed runs. NaN when there are no values.
 struct Statistics {
   double mean, std, min, max, worst;  // std: sample (n - 1), 0 for one value

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -108,11 +109,11 @@ std::string param_values(std::size_t index, const Selected& s, const gnc_vehicle
 
 std::string vehicle_literal(const gnc_vehicle& v) {
   return fmt::format(
-      "{{sizeof(gnc_vehicle), {},\n     {},\n     {}, {},\n     {}, {}, {}, {}, {}}}",
+      "{{sizeof(gnc_vehicle), {},\n     {},\n     {}, {},\n     {}, {}, {}, {}, {},\n     {{{}}}}}",
       single(v.mass_kg),
       singles(v.inertia_kg_m2, 9), singles(v.arm_x_m, 4), singles(v.arm_y_m, 4),
       single(v.yaw_coeff_m), single(v.gravity_m_s2), singles(v.max_thrust_N, 4),
-      single(v.idle_thrust_N), single(v.flight_rate_hz));
+      single(v.idle_thrust_N), single(v.flight_rate_hz), fmt::join(v.rotor_spin, ", "));
 }
 
 std::string esc_literal(const flight::EscProfile& e) {

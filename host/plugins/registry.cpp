@@ -5,11 +5,16 @@
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 #include <cstdlib>
+#include <cmath>
 #include <cstring>
+#include <fstream>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fmt/std.h>
 
 #include "common/error.hpp"
+#include "core/signal_name.hpp"
+#include "plugins/abi_layouts.hpp"
 
 namespace gnc::plugins {
 
@@ -30,25 +35,82 @@ const char* kind_name(gnc_kind kind) {
 
 namespace {
 
+// The library's struct sizes against the published ones of its minor.
 void check_layout(const gnc_plugin_entry& entry, const std::string& origin) {
-  const gnc_abi_layout host = GNC_ABI_LAYOUT_INIT;
-  const struct { const char* name; uint32_t library, host; } fields[] = {
-      {"gnc_state", entry.layout.state, host.state},
-      {"gnc_command", entry.layout.command, host.command},
-      {"gnc_sensors", entry.layout.sensors, host.sensors},
-      {"gnc_context", entry.layout.context, host.context},
-      {"gnc_vehicle", entry.layout.vehicle, host.vehicle},
-      {"gnc_param_spec", entry.layout.param_spec, host.param_spec},
-      {"gnc_param_value", entry.layout.param_value, host.param_value},
-      {"gnc_host", entry.layout.host, host.host},
-      {"gnc_plugin_descriptor", entry.layout.descriptor, host.descriptor},
+  const gnc_abi_layout& published = published_layouts[entry.abi_minor].structs;
+  const struct { const char* name; uint32_t library, published; } fields[] = {
+      {"gnc_state", entry.layout.state, published.state},
+      {"gnc_command", entry.layout.command, published.command},
+      {"gnc_sensors", entry.layout.sensors, published.sensors},
+      {"gnc_context", entry.layout.context, published.context},
+      {"gnc_vehicle", entry.layout.vehicle, published.vehicle},
+      {"gnc_param_spec", entry.layout.param_spec, published.param_spec},
+      {"gnc_param_value", entry.layout.param_value, published.param_value},
+      {"gnc_host", entry.layout.host, published.host},
+      {"gnc_plugin_descriptor", entry.layout.descriptor, published.descriptor},
   };
   for (const auto& f : fields)
-    if (f.library != f.host)
+    if (f.library != f.published)
       throw Error(fmt::format(
-          "{}: sizeof({}) is {} bytes in the library but {} in this host (same ABI version, "
-          "different layout): rebuild the plugin against this gnclab's plugin_api headers",
-          origin, f.name, f.library, f.host));
+          "{}: sizeof({}) is {} bytes in the library but {} in ABI {}.{} as published (a modified "
+          "or foreign plugin_api.h): rebuild the plugin against gnclab's installed plugin_api headers",
+          origin, f.name, f.library, f.published, entry.abi_major, entry.abi_minor));
+}
+
+bool in_choices(const char* value, const char* choices) {
+  const std::string_view all = choices, wanted = value;
+  for (std::size_t begin = 0; begin <= all.size();) {
+    const std::size_t end = std::min(all.find('|', begin), all.size());
+    if (all.substr(begin, end - begin) == wanted) return true;
+    begin = end + 1;
+  }
+  return false;
+}
+
+// What is wrong with one parameter spec ("" when nothing): its default must pass exactly the
+// checks a scenario's value passes, since init receives it as it would a user's value.
+std::string param_spec_problem(const gnc_param_spec& p) {
+  if (!flight::valid_name(p.name))
+    return "the name must match [a-z][a-z0-9_]{0,31} (an identifier in C, Python and MATLAB)";
+  if (p.type < GNC_PARAM_REAL || p.type > GNC_PARAM_MATRIX) return fmt::format("unknown type {}", p.type);
+  if (!p.unit) return "unit is NULL; use \"\" for a dimensionless parameter";
+  if (!p.help) return "help is NULL; give one line";
+  const bool numeric = p.type == GNC_PARAM_REAL || p.type == GNC_PARAM_INT ||
+                       p.type == GNC_PARAM_REAL_ARRAY || p.type == GNC_PARAM_MATRIX;
+  if (numeric) {
+    if (std::isnan(p.min_value) || std::isnan(p.max_value)) return "min_value or max_value is NaN";
+    if (p.min_value > p.max_value) return fmt::format("min_value {} > max_value {}", p.min_value, p.max_value);
+  }
+  const auto in_range = [&](double v) { return std::isfinite(v) && v >= p.min_value && v <= p.max_value; };
+  switch (p.type) {
+    case GNC_PARAM_REAL:
+      if (!in_range(p.default_number))
+        return fmt::format("default {} is outside [{}, {}]", p.default_number, p.min_value, p.max_value);
+      break;
+    case GNC_PARAM_INT:
+      if (!in_range(p.default_number) || std::trunc(p.default_number) != p.default_number)
+        return fmt::format("default {} is not an integer in [{}, {}]", p.default_number, p.min_value, p.max_value);
+      break;
+    case GNC_PARAM_BOOL:
+      if (p.default_number != 0 && p.default_number != 1) return fmt::format("default {} is not 0 or 1", p.default_number);
+      break;
+    case GNC_PARAM_STRING:
+      if (!p.default_string) return "default_string is NULL";
+      if (p.choices && !in_choices(p.default_string, p.choices))
+        return fmt::format("default '{}' is not one of '{}'", p.default_string, p.choices);
+      break;
+    default: {  // REAL_ARRAY, MATRIX
+      if (!p.default_array || p.default_rows * p.default_cols == 0) return "array parameter without a default";
+      if (p.type == GNC_PARAM_REAL_ARRAY && (p.default_rows != 1 || p.rows > 1))
+        return "a real-array's default has one row";
+      if (p.rows && p.default_rows != p.rows) return fmt::format("default has {} rows, the shape {}", p.default_rows, p.rows);
+      if (p.cols && p.default_cols != p.cols) return fmt::format("default has {} columns, the shape {}", p.default_cols, p.cols);
+      for (uint32_t k = 0; k < p.default_rows * p.default_cols; ++k)
+        if (!in_range(p.default_array[k]))
+          return fmt::format("default element {} is {}, outside [{}, {}]", k, p.default_array[k], p.min_value, p.max_value);
+    }
+  }
+  return "";
 }
 
 bool step_matches_kind(const gnc_plugin_descriptor& d) {
@@ -63,15 +125,16 @@ bool step_matches_kind(const gnc_plugin_descriptor& d) {
   }
 }
 
-void check_descriptor(const gnc_plugin_descriptor* d, uint32_t index, const std::string& origin) {
+void check_descriptor(const gnc_plugin_descriptor* d, uint32_t index, const std::string& origin,
+                      uint32_t abi_minor) {
   auto fail = [&](const std::string& what) {
     throw Error(fmt::format("{}: plugin #{}{}: {}; fix the plugin's descriptor", origin, index,
                             d && d->id ? fmt::format(" '{}'", d->id) : std::string{}, what));
   };
   if (!d) fail("plugin_at returned NULL");
-  if (d->struct_size != sizeof(gnc_plugin_descriptor))
-    fail(fmt::format("descriptor struct_size is {}, expected {}", d->struct_size,
-                     sizeof(gnc_plugin_descriptor)));
+  if (d->struct_size != published_layouts[abi_minor].structs.descriptor)
+    fail(fmt::format("descriptor struct_size is {}, expected {} (ABI 1.{})", d->struct_size,
+                     published_layouts[abi_minor].structs.descriptor, abi_minor));
   if (!d->id || !*d->id) fail("empty id");
   if (!d->name || !d->version || !d->description) fail("name, version and description are required");
   if (d->kind < GNC_KIND_GUIDANCE || d->kind > GNC_KIND_CONTROLLER)
@@ -83,12 +146,9 @@ void check_descriptor(const gnc_plugin_descriptor* d, uint32_t index, const std:
   if (d->param_count && !d->params) fail("param_count > 0 but params is NULL");
   for (uint32_t i = 0; i < d->param_count; ++i) {
     const gnc_param_spec& p = d->params[i];
-    if (!p.name || !*p.name) fail(fmt::format("parameter #{} has no name", i));
-    if (p.type < GNC_PARAM_REAL || p.type > GNC_PARAM_MATRIX)
-      fail(fmt::format("parameter '{}' has unknown type {}", p.name, p.type));
-    if ((p.type == GNC_PARAM_REAL_ARRAY || p.type == GNC_PARAM_MATRIX) &&
-        (!p.default_array || p.default_rows * p.default_cols == 0))
-      fail(fmt::format("array parameter '{}' has no default", p.name));
+    if (!p.name) fail(fmt::format("parameter #{} has no name", i));
+    const std::string problem = param_spec_problem(p);
+    if (!problem.empty()) fail(fmt::format("parameter '{}': {}", p.name, problem));
     for (uint32_t j = 0; j < i; ++j)
       if (std::strcmp(d->params[j].name, p.name) == 0)
         fail(fmt::format("parameter '{}' is declared twice", p.name));
@@ -101,17 +161,23 @@ void check_descriptor(const gnc_plugin_descriptor* d, uint32_t index, const std:
 }  // namespace
 
 void Registry::add_static(const gnc_plugin_descriptor* descriptor, const std::string& origin) {
-  check_descriptor(descriptor, 0, origin);
-  if (const Plugin* existing = find(descriptor->id))
-    throw Error(fmt::format("duplicate plugin id '{}': in {} and in {}; rename one of them or "
-                            "remove one file from the plugin folders",
-                            descriptor->id, existing->file.string(), origin));
+  check_descriptor(descriptor, 0, origin, GNC_ABI_MINOR);
   plugins_.push_back(Plugin{descriptor, fs::path(origin), nullptr});
 }
 
 void Registry::add_library(const fs::path& file) {
   const std::string origin = file.string();
   // Look for the entry symbol before loading, so a library that is not a plugin never runs code.
+  {
+    char magic[4] = {};
+    std::ifstream in(file, std::ios::binary);
+    in.read(magic, sizeof magic);
+    if (in.gcount() != 4 || std::memcmp(magic, "\x7f" "ELF", 4) != 0)
+      throw Error(fmt::format("{}: not a shared library (not an ELF file: {}); remove it from the "
+                              "plugin folder", origin,
+                              in.gcount() == 0 ? std::string("empty") : fmt::format("it starts with {:?}",
+                                  std::string(magic, std::size_t(in.gcount())))));
+  }
   bool has_entry = false;
   try {
     boost::dll::library_info info(boost::dll::fs::path(origin), /*throw_if_not_native=*/true);
@@ -134,16 +200,20 @@ void Registry::add_library(const fs::path& file) {
     throw Error(fmt::format("{}: failed to load: {}", origin, e.what()));
   }
   const auto& entry = loaded->library.get<const gnc_plugin_entry>(GNC_ENTRY_SYMBOL);
+  const bool newer = entry.abi_major > GNC_ABI_MAJOR ||
+                     (entry.abi_major == GNC_ABI_MAJOR && entry.abi_minor > GNC_ABI_MINOR);
   if (entry.abi_major != GNC_ABI_MAJOR || entry.abi_minor > GNC_ABI_MINOR)
     throw Error(fmt::format("{}: plugin ABI {}.{} is not compatible with this host's ABI {}.{} "
-                            "(needs the same major and a minor <= {}); rebuild the plugin "
-                            "against this gnclab's plugin_api headers",
-                            origin, entry.abi_major, entry.abi_minor, GNC_ABI_MAJOR,
-                            GNC_ABI_MINOR, GNC_ABI_MINOR));
-  if (entry.struct_size != sizeof(gnc_plugin_entry))
-    throw Error(fmt::format("{}: gnc_plugin_entry struct_size is {}, expected {}; rebuild the "
-                            "plugin against this gnclab's plugin_api headers",
-                            origin, entry.struct_size, sizeof(gnc_plugin_entry)));
+                            "(needs the same major and a minor <= {}); {}",
+                            origin, entry.abi_major, entry.abi_minor, GNC_ABI_MAJOR, GNC_ABI_MINOR,
+                            GNC_ABI_MINOR,
+                            newer ? fmt::format("the plugin is newer: upgrade gnclab to one with ABI {}.{} or later",
+                                                entry.abi_major, entry.abi_minor)
+                                  : "rebuild the plugin against this gnclab's plugin_api headers"));
+  if (entry.struct_size != published_layouts[entry.abi_minor].entry)
+    throw Error(fmt::format("{}: gnc_plugin_entry struct_size is {}, expected {} (ABI 1.{}); rebuild "
+                            "the plugin against this gnclab's plugin_api headers",
+                            origin, entry.struct_size, published_layouts[entry.abi_minor].entry, entry.abi_minor));
   check_layout(entry, origin);
   if (!entry.plugin_count || !entry.plugin_at)
     throw Error(fmt::format("{}: entry has no plugin_count/plugin_at functions", origin));
@@ -152,15 +222,11 @@ void Registry::add_library(const fs::path& file) {
   std::vector<Plugin> found;
   for (uint32_t i = 0; i < count; ++i) {
     const gnc_plugin_descriptor* d = entry.plugin_at(i);
-    check_descriptor(d, i, origin);
+    check_descriptor(d, i, origin, entry.abi_minor);
     for (const Plugin& p : found)
       if (std::strcmp(p.descriptor->id, d->id) == 0)
         throw Error(fmt::format("{}: plugin id '{}' appears twice in this library", origin, d->id));
-    if (const Plugin* existing = find(d->id))
-      throw Error(fmt::format("duplicate plugin id '{}': in {} and in {}; rename one of them "
-                              "or remove one file from the plugin folders",
-                              d->id, existing->file.string(), origin));
-    found.push_back(Plugin{d, file, loaded});
+    found.push_back(Plugin{d, file, loaded, entry.abi_minor});
   }
   plugins_.insert(plugins_.end(), found.begin(), found.end());
 }
@@ -176,21 +242,57 @@ void Registry::add_folder(const fs::path& folder) {
 
   std::vector<fs::path> libraries;
   for (const fs::directory_entry& e : fs::directory_iterator(folder))
-    if (e.path().extension() == ".so" && !e.is_directory()) libraries.push_back(e.path());
+    if (e.path().extension() == ".so" && !e.is_directory(ec)) libraries.push_back(e.path());
   std::sort(libraries.begin(), libraries.end());  // deterministic order, whatever the filesystem
-  for (const fs::path& library : libraries) add_library(library);
+  for (const fs::path& library : libraries) {
+    SkippedLibrary skip{library, ""};
+    // Only regular files are opened: a FIFO named x.so would block the open forever.
+    if (!fs::is_regular_file(library, ec)) {
+      skip.reason = fmt::format("{}: not a regular file; remove it from the plugin folder", library.string());
+    } else {
+      try {
+        add_library(library);
+        continue;
+      } catch (const Error& e) {
+        skip.reason = e.what();
+      }
+    }
+    skipped_.push_back(skip);
+    if (on_skip_) on_skip_(skipped_.back());
+  }
+}
+
+std::string Registry::search_summary() const {
+  std::vector<std::string> folders;
+  for (const fs::path& f : folders_) folders.push_back(f.string());
+  std::string text = fmt::format("searched {}", folders.empty() ? std::string("no plugin folder")
+                                                                  : fmt::format("{}", fmt::join(folders, ", ")));
+  if (!skipped_.empty()) {
+    std::vector<std::string> files;
+    for (const SkippedLibrary& s : skipped_) files.push_back(s.file.filename().string());
+    text += fmt::format("; skipped {} unusable librar{} there ({}), see the warnings", skipped_.size(),
+                        skipped_.size() == 1 ? "y" : "ies", fmt::join(files, ", "));
+  }
+  return text;
 }
 
 const Plugin* Registry::find(std::string_view id) const {
-  for (const Plugin& p : plugins_)
-    if (id == p.descriptor->id) return &p;
-  return nullptr;
+  const Plugin* found = nullptr;
+  for (const Plugin& p : plugins_) {
+    if (id != p.descriptor->id) continue;
+    if (found)
+      throw Error(fmt::format("duplicate plugin id '{}': in {} and in {}; rename one of them or "
+                              "remove one file from the plugin folders",
+                              id, found->file.string(), p.file.string()));
+    found = &p;
+  }
+  return found;
 }
 
 std::vector<const Plugin*> Registry::all() const {
   std::vector<const Plugin*> out;
   for (const Plugin& p : plugins_) out.push_back(&p);
-  std::sort(out.begin(), out.end(), [](const Plugin* a, const Plugin* b) {
+  std::stable_sort(out.begin(), out.end(), [](const Plugin* a, const Plugin* b) {
     return std::strcmp(a->descriptor->id, b->descriptor->id) < 0;
   });
   return out;
@@ -198,14 +300,16 @@ std::vector<const Plugin*> Registry::all() const {
 
 std::vector<std::string> Registry::ids() const {
   std::vector<std::string> out;
-  for (const Plugin* p : all()) out.emplace_back(p->descriptor->id);
+  for (const Plugin* p : all())
+    if (out.empty() || out.back() != p->descriptor->id) out.emplace_back(p->descriptor->id);
   return out;
 }
 
 std::vector<std::string> Registry::ids_of_kind(gnc_kind kind) const {
   std::vector<std::string> out;
   for (const Plugin* p : all())
-    if (p->descriptor->kind == kind) out.emplace_back(p->descriptor->id);
+    if (p->descriptor->kind == kind && (out.empty() || out.back() != p->descriptor->id))
+      out.emplace_back(p->descriptor->id);
   return out;
 }
 

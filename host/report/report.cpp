@@ -15,7 +15,8 @@
 #include "common/json.hpp"
 #include "report/csv_reader.hpp"
 #include "report/decimate.hpp"
-#include "common/json_reader.hpp"
+#include "common/text_file.hpp"
+#include "run/metrics.hpp"
 #include "report/layout.hpp"
 #include "report/page.hpp"
 
@@ -28,22 +29,23 @@ Better default_better(std::string_view metric_name) {
 }
 
 RunMetrics parse_metrics_json(std::string_view text) {
-  using Type = json::Value::Type;
-  const json::Value doc = json::parse(text);
-  if (doc.type != Type::object) throw Error("line 1, column 1: expected an object");
-  auto text_of = [](const json::Value* v) { return v && v->type == Type::string ? v->string : ""; };
-  auto number_of = [](const json::Value* v) { return v && v->type == Type::number ? v->number : no_value; };
+  const json::Json doc = json::parse(text);
+  if (!doc.is_object()) throw Error("line 1, column 1: expected an object");
+  auto text_of = [&](const char* key) {
+    const auto it = doc.find(key);
+    return it != doc.end() && it->is_string() ? it->get<std::string>() : std::string();
+  };
   RunMetrics m;
-  m.scenario_file = text_of(doc.find("scenario"));
-  m.name = text_of(doc.find("name"));
-  m.status = text_of(doc.find("status"));
-  m.message = text_of(doc.find("message"));
-  const double seed = number_of(doc.find("seed"));
-  if (seed >= 0) m.seed = uint64_t(seed);
-  if (const json::Value* metrics = doc.find("metrics"))
-    for (std::size_t i = 0; i < metrics->keys.size(); ++i)
-      m.metrics.push_back({metrics->keys[i], number_of(metrics->items[i].find("value")),
-                           text_of(metrics->items[i].find("unit"))});
+  m.scenario_file = text_of("scenario");
+  m.name = text_of("name");
+  m.status = text_of("status");
+  m.message = text_of("message");
+  if (const auto seed = doc.find("seed"); seed != doc.end() && seed->is_number_unsigned()) m.seed = seed->get<uint64_t>();
+  if (const auto metrics = doc.find("metrics"); metrics != doc.end()) {
+    const std::optional<std::vector<run::Figure>> figures = run::figures_from_json(*metrics);
+    if (!figures) throw Error("\"metrics\": expected {name: {\"value\": number or \"never\", \"unit\": text}, ...}");
+    for (const run::Figure& f : *figures) m.metrics.push_back({f.name, f.value, f.unit});
+  }
   return m;
 }
 
@@ -229,9 +231,7 @@ std::string data_json(const Layout& layout, const std::vector<SignalSpec>& signa
     out += "}}";
   }
   out += "]}";
-  // Inside <script>, "</" could close the element early; "<\/" reads the same in JSON.
-  for (std::size_t p = 0; (p = out.find("</", p)) != std::string::npos; p += 3) out.replace(p, 2, "<\\/");
-  return out;
+  return json::script_safe(out);
 }
 
 // One column per run, from each run's metrics.json.
@@ -305,10 +305,7 @@ void write_report(const ReportInput& input, const fs::path& html_file) {
 
   const MetricsTable table = input.metrics.columns.empty() ? table_from_runs(input.runs) : input.metrics;
   const std::string page = render_page(input, table, layout, data_json(layout, signals, data, band));
-  std::ofstream out(html_file, std::ios::binary);
-  out << page;
-  out.close();
-  if (!out) throw Error(fmt::format("cannot write '{}': {}", html_file.string(), std::strerror(errno)));
+  write_text_file(html_file, page);
 }
 
 }  // namespace gnc::report

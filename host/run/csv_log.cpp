@@ -1,11 +1,13 @@
 #include "run/csv_log.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <string_view>
 #include <unistd.h>
 
 #include "common/error.hpp"
@@ -15,6 +17,9 @@ namespace gnc::run {
 namespace {
 constexpr std::size_t buffer_bytes = 1 << 16;
 constexpr std::size_t max_number_chars = 32;  // "-1.2345678901234567e-308" fits
+// Every row ends with its schema_version field.
+constexpr std::string_view schema_field = ",1";
+static_assert(log_schema_version == 1, "schema_field spells the version");
 
 // The log the fatal-signal handler saves; the most recently begun one when several are open.
 std::atomic<const CsvLog*> open_log{nullptr};
@@ -103,7 +108,7 @@ void CsvLog::begin(const std::vector<Column>& columns) {
     header += c.name;
     numbers_.push_back(c.number);
   }
-  header += '\n';
+  header += ",schema_version\n";
   // Out at once, so that even a run that crashes on its first tick leaves a readable log.
   write_all(header.data(), header.size());
   install_handler_once();
@@ -111,7 +116,7 @@ void CsvLog::begin(const std::vector<Column>& columns) {
 }
 
 void CsvLog::row(const double* values) {
-  const std::size_t worst = numbers_.size() * (max_number_chars + 1) + 1;
+  const std::size_t worst = numbers_.size() * (max_number_chars + 1) + schema_field.size() + 1;
   if (used_ + worst > buffer_.size()) flush();
   char* const start = buffer_.data() + used_;
   char* out = start;
@@ -124,6 +129,7 @@ void CsvLog::row(const double* values) {
       case Number::integer: out = std::to_chars(out, limit, int64_t(values[i])).ptr; break;
     }
   }
+  out = std::copy(schema_field.begin(), schema_field.end(), out);
   *out++ = '\n';
   used_ = std::size_t(out - buffer_.data());  // the row is complete: the handler may write it
 }

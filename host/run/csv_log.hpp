@@ -1,5 +1,6 @@
 // The run log: one CSV row per flight-computer tick. Numbers are written in their shortest
-// round-trip form (std::to_chars), so the same run gives a byte-identical file.
+// round-trip form (std::to_chars), so the same run gives a byte-identical file. The last column,
+// `schema_version`, is the layout's version (log_schema_version; CHANGELOG.md).
 //
 // Nothing is lost when a plugin crashes the process: while a log is open, a fatal signal
 // (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT), SIGTERM (compare's timeout), SIGINT (Ctrl-C) or
@@ -12,6 +13,8 @@
 #include <vector>
 
 namespace gnc::run {
+
+constexpr int log_schema_version = 1;
 
 // How a column's numbers are written: a value that came through the ABI as float in float's
 // shortest form (no spurious digits of the double it is carried in), a count or flag as an

@@ -1,5 +1,6 @@
 #include "run/flight_computer.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <numbers>
 #include <vector>
@@ -61,28 +62,40 @@ class HostFlightComputer final : public FlightComputer {
                                     : std::string(fault.slot->descriptor->id);
     if (fault.fault == flight::Fault::non_finite)
       return fmt::format("{} produced NaN or Inf; the run was stopped", who);
-    const std::string said = culprit && !culprit->messages().empty() ? culprit->messages().back()
-                                                                     : "it gave no reason";
+    const std::string said = culprit && !culprit->last_problem().empty() ? culprit->last_problem()
+                                                                         : "it gave no reason";
     return fmt::format("{} failed: {}", who, said);
   }
 
   const SignalTable& signals() const override { return signals_; }
+  MissionProgress mission() const override { return mission_; }
   uint32_t estimated_fields() const override { return estimated_fields_; }
   std::vector<std::string> warnings() const override {
+    constexpr const char* level_names[] = {"info", "warning", "error"};
     std::vector<std::string> out;
-    for (const auto& i : instances_)
-      for (const std::string& m : i->messages())
-        out.push_back(fmt::format("{} '{}': {}", i->choice().slot, i->slot().descriptor->id, m));
+    for (const auto& i : instances_) {
+      const std::string who = fmt::format("{} '{}'", i->choice().slot, i->slot().descriptor->id);
+      for (const PluginInstance::Message& m : i->messages())
+        out.push_back(fmt::format("{}: {}: {}", level_names[std::clamp(m.level, 0, 2)], who, m.text));
+      if (i->dropped_messages())
+        out.push_back(fmt::format("warning: {}: {} more messages not shown (the first {} are)", who,
+                                  i->dropped_messages(), PluginInstance::max_kept_messages));
+      if (i->foreign_signal_sets())
+        out.push_back(fmt::format("warning: {}: set_signal with a handle it did not declare ({} first), {} "
+                                  "times; ignored",
+                                  who, i->first_foreign_handle(), i->foreign_signal_sets()));
+    }
     return out;
   }
 
  private:
   void add(const scenario::PluginChoice& choice) {
-    instances_.push_back(std::make_unique<PluginInstance>(choice, vehicle_, signals_));
+    instances_.push_back(std::make_unique<PluginInstance>(choice, vehicle_, signals_, mission_));
   }
 
   gnc_vehicle vehicle_;
   SignalTable signals_;
+  MissionProgress mission_;
   std::vector<std::unique_ptr<PluginInstance>> instances_;  // guidance, navigation..., controller(s)
   std::vector<flight::PluginSlot> navigation_;              // contiguous, as the core steps them
   uint32_t estimated_fields_ = 0;

@@ -26,6 +26,8 @@ class FlightComputer {
   virtual uint32_t estimated_fields() const = 0;
   // What the plugins warned about so far, each "<slot> '<id>': <message>".
   virtual std::vector<std::string> warnings() const = 0;
+  // The guidance's own mission outcome so far (ABI 1.1 report_mission); none reported by default.
+  virtual MissionProgress mission() const { return {}; }
 };
 
 // The flight core's configuration from a scenario (rates, feedback, calibration, supervisor).

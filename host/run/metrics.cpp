@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <numbers>
 
+#include "common/json.hpp"
 #include "sim/actuators.hpp"
 
 namespace gnc::run {
@@ -153,6 +154,12 @@ std::vector<Figure> figures(const Metrics& m) {
   f.push_back({"recovery_entered", m.recovery_entered_s, "s"});
   f.push_back({"recovery_time", m.recovery_time_s, "s"});
   f.push_back({"shutdown", m.shutdown_s, "s"});
+  if (m.mission_reported) {
+    f.push_back({"mission_completed", m.mission_completed_s >= 0 ? 1.0 : 0.0, ""});
+    f.push_back({"goals_reached", double(m.goals_reached), ""});
+    f.push_back({"goal_count", double(m.goal_count), ""});
+    f.push_back({"mission_time", m.mission_completed_s, "s"});
+  }
   const char* fields[] = {"x", "y", "z", "phi", "theta", "psi", "vx", "vy", "vz", "p", "q", "r"};
   const char* units[] = {"m", "m", "m", "deg", "deg", "deg", "m/s", "m/s", "m/s", "deg/s", "deg/s", "deg/s"};
   for (int i = 0; i < 12; ++i) {
@@ -166,7 +173,37 @@ std::vector<Figure> figures(const Metrics& m) {
 
 bool never_happened(const Figure& figure) {
   return figure.value < 0 && (figure.name.ends_with("_settling_time") ||
-                              figure.name == "recovery_entered" || figure.name == "shutdown");
+                              figure.name == "recovery_entered" || figure.name == "shutdown" ||
+                              figure.name == "mission_time");
+}
+
+nlohmann::ordered_json figures_json(const std::vector<Figure>& figures) {
+  json::Json metrics = json::Json::object();
+  for (const Figure& f : figures)
+    metrics[f.name] = {{"value", never_happened(f) ? json::Json("never") : json::number(f.value)},
+                       {"unit", f.unit}};
+  return metrics;
+}
+
+std::optional<std::vector<Figure>> figures_from_json(const nlohmann::ordered_json& metrics) {
+  if (!metrics.is_object()) return std::nullopt;
+  std::vector<Figure> figures;
+  for (auto it = metrics.begin(); it != metrics.end(); ++it) {
+    const json::Json& m = it.value();
+    if (!m.is_object() || !m.contains("value") || !m.contains("unit") || !m["unit"].is_string())
+      return std::nullopt;
+    Figure f{it.key(), 0, m["unit"].get<std::string>()};
+    if (m["value"] == "never") {
+      f.value = -1;
+      if (!never_happened(f)) return std::nullopt;  // only events and settling times can be
+    } else if (const std::optional<double> v = json::to_number(m["value"])) {
+      f.value = *v;
+    } else {
+      return std::nullopt;
+    }
+    figures.push_back(std::move(f));
+  }
+  return figures;
 }
 
 }  // namespace gnc::run

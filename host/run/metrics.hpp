@@ -3,6 +3,8 @@
 
 #include <array>
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,7 +40,14 @@ struct Metrics {
   // Supervisor events (simulation time; -1 = never).
   double recovery_entered_s = -1, recovery_time_s = 0, shutdown_s = -1;
   int recovery_count = 0;
+  // The guidance's own mission outcome (ABI 1.1 report_mission), when it reports one.
+  bool mission_reported = false;
+  uint32_t goals_reached = 0, goal_count = 0;
+  double mission_completed_s = -1;  // when it said the mission was complete; -1 = never
 };
+
+// The version of metrics.json's layout (`schema_version`, its first member; CHANGELOG.md).
+constexpr int metrics_schema_version = 1;
 
 // One named figure for tables and JSON.
 struct Figure {
@@ -49,6 +58,13 @@ struct Figure {
 std::vector<Figure> figures(const Metrics& m);
 // A settling time or supervisor event time whose -1 says it never happened (not a time).
 bool never_happened(const Figure& figure);
+
+// The "metrics" object of a metrics.json, {name: {"value": v, "unit": u}, ...}, under the JSON
+// rule of common/json.hpp; a figure that never happened has the value "never".
+nlohmann::ordered_json figures_json(const std::vector<Figure>& figures);
+// Back from such an object, each value as figures() gave it ("never" is the -1 sentinel);
+// nullopt when a member is not of that shape.
+std::optional<std::vector<Figure>> figures_from_json(const nlohmann::ordered_json& metrics);
 
 class MetricsAccumulator {
  public:

@@ -11,6 +11,14 @@
 
 namespace gnc::run {
 
+// A guidance plugin's own outcome of its mission, as it reported it through
+// gnc_host.report_mission (ABI 1.1); `reported` stays false for a guidance that does not.
+struct MissionProgress {
+  bool reported = false;
+  uint32_t reached = 0, total = 0;
+  bool complete = false;
+};
+
 // The named debug signals of one run: declared at init, set every tick without allocating.
 struct SignalTable {
   std::vector<std::string> names;  // "<slot>.<signal>", e.g. "guidance.waypoint_index"
@@ -23,25 +31,47 @@ class PluginInstance {
   // Creates and initialises the plugin chosen in `choice`. Throws gnc::Error naming the slot,
   // the plugin and where it was chosen, with the plugin's own message, when init fails.
   PluginInstance(const scenario::PluginChoice& choice, const gnc_vehicle& vehicle,
-                 SignalTable& signals);
+                 SignalTable& signals, MissionProgress& mission);
   ~PluginInstance();
   PluginInstance(const PluginInstance&) = delete;
   PluginInstance& operator=(const PluginInstance&) = delete;
 
   flight::PluginSlot& slot() { return slot_; }
   const scenario::PluginChoice& choice() const { return choice_; }
-  // What the plugin said through gnc_host.log at level error or warning, newest last.
-  const std::vector<std::string>& messages() const { return messages_; }
+  // What the plugin said through gnc_host.log, every level, oldest first: the first
+  // max_kept_messages of them, then only counted (a plugin warning every tick stays bounded).
+  struct Message {
+    gnc_log_level level;
+    std::string text;
+  };
+  static constexpr std::size_t max_kept_messages = 20;
+  const std::vector<Message>& messages() const { return messages_; }
+  uint64_t dropped_messages() const { return dropped_messages_; }
+  // The newest warning or error, kept whatever the count: why a failing step failed.
+  const std::string& last_problem() const { return last_problem_; }
+  // Calls to set_signal with a handle this instance did not declare (ignored), and the first.
+  uint64_t foreign_signal_sets() const { return foreign_signal_sets_; }
+  int32_t first_foreign_handle() const { return first_foreign_handle_; }
 
  private:
   static void log(void* context, gnc_log_level level, const char* message);
   static int32_t declare_signal(void* context, const char* name, const char* unit);
   static void set_signal(void* context, int32_t handle, float value);
+  static void report_mission(void* context, uint32_t reached, uint32_t total, int32_t complete);
 
   const scenario::PluginChoice& choice_;
   SignalTable& signals_;
+  MissionProgress& mission_;
   std::vector<gnc_param_value> params_;
-  std::vector<std::string> messages_;
+  std::vector<Message> messages_;
+  uint64_t dropped_messages_ = 0;
+  std::string last_problem_;
+  // This instance's signals are signals_ entries first_signal_ .. first_signal_ + signal_count_;
+  // its handles count from 0, so one plugin's handle can never set another's signal.
+  std::size_t first_signal_ = 0, signal_count_ = 0;
+  uint64_t foreign_signal_sets_ = 0;
+  int32_t first_foreign_handle_ = 0;
+  bool in_init_ = false;  // declare_signal is refused outside init
   gnc_host host_{};
   void* memory_ = nullptr;
   flight::PluginSlot slot_{};

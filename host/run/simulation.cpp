@@ -148,6 +148,7 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
 
   RunResult result;
   double t = 0;
+  double mission_completed_s = -1;  // the flight tick at which the guidance said "complete"
   auto stop = [&](RunStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
@@ -212,6 +213,7 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
       if (out.mode != flight::Mode::calibrating)
         metrics.add(t, flight_period_s, truth, out.estimate, out.reference, out.command,
                     out.saturated, int(out.mode));
+      if (mission_completed_s < 0 && computer.mission().complete) mission_completed_s = t;
 
       if (log) {
         double* r = row.data();
@@ -295,6 +297,11 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   }
   result.end_time_s = t;
   result.metrics = metrics.finish(t, result.status == RunStatus::crashed);
+  const MissionProgress mission = computer.mission();
+  result.metrics.mission_reported = mission.reported;
+  result.metrics.goals_reached = mission.reached;
+  result.metrics.goal_count = mission.total;
+  result.metrics.mission_completed_s = mission_completed_s;
   result.plugin_warnings = computer.warnings();
   return result;
 }

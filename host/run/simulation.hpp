@@ -20,7 +20,7 @@ struct RunResult {
   double end_time_s = 0;
   uint32_t ticks = 0;
   Metrics metrics;
-  std::vector<std::string> plugin_warnings;  // what plugins warned about (init and flight)
+  std::vector<std::string> plugin_warnings;  // what plugins said, "<level>: <slot> '<id>': <text>"
 };
 
 // Flies `scenario`, writing one row per flight tick to `log` when it is not null. Throws

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fmt/format.h>
 
+#include "common/error.hpp"
 #include "common/suggest.hpp"
 
 namespace gnc::scenario {
@@ -85,12 +86,18 @@ const plugins::Plugin& find_plugin(const Section& slot, gnc_kind kind,
                                        available(kind_text, of_kind)));
   const std::string key = slot.key_path("plugin");
   const std::string id = slot.reader().as_string(*node, key);
-  const plugins::Plugin* plugin = registry.find(id);
+  const plugins::Plugin* plugin = nullptr;
+  try {
+    plugin = registry.find(id);
+  } catch (const Error& e) {  // two libraries provide it
+    slot.reader().fail(node->source(), key, e.what());
+  }
   if (!plugin) {
     const std::string hint =
         of_kind.empty() ? available(kind_text, of_kind) : did_you_mean(id, of_kind);
     slot.reader().fail(node->source(), key,
-                       fmt::format("unknown {} plugin '{}'{}", kind_text, id, hint));
+                       fmt::format("unknown {} plugin '{}'{} ({})", kind_text, id, hint,
+                                   registry.search_summary()));
   }
   if (plugin->descriptor->kind != kind)
     slot.reader().fail(node->source(), key,

@@ -76,6 +76,10 @@ gnc_vehicle to_abi(const Vehicle& vehicle, double flight_rate_hz) {
   abi.gravity_m_s2 = static_cast<float>(vehicle.gravity_m_s2);
   abi.idle_thrust_N = static_cast<float>(vehicle.idle_thrust_N);
   abi.flight_rate_hz = static_cast<float>(flight_rate_hz);
+  // The plant's yaw torque is c (T1 - T2 + T3 - T4) = -c sum(spin_i T_i): M1 and M3 counter-
+  // clockwise from above, M2 and M4 clockwise (ABI 1.1; scenarios/README.md, "spin").
+  const int32_t spin[4] = {GNC_SPIN_CCW, GNC_SPIN_CW, GNC_SPIN_CCW, GNC_SPIN_CW};
+  for (int i = 0; i < 4; ++i) abi.rotor_spin[i] = spin[i];
   return abi;
 }
 

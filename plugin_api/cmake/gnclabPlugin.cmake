@@ -1,32 +1,66 @@
-# gnc_add_plugin(<name> SOURCES <src>... [OUTPUT_DIRECTORY <dir>])
+# gnc_add_plugin(<name> [C] SOURCES <src>... [OUTPUT_DIRECTORY <dir>])
 #
-# Builds the plugin library <name>.so (a loadable module with one exported symbol,
+# Builds the plugin library <name>.so (a loadable module whose one exported symbol is
 # gnclab_plugin_entry) from sources that use gnclab/plugin.hpp. Any number of GNC_PLUGIN lines
 # may share one library. Also defines <name>_static, an object library of the same sources
 # compiled with GNC_PLUGIN_STATIC for a firmware image's static registry; it is only built when
 # something links it.
+#
+# C: the sources are C and define the entry themselves with GNC_PLUGIN_ENTRY(count, at) from
+# gnclab/plugin_api.h (a C-only project needs no C++ compiler).
+#
+# Every library exports its entry symbol and nothing else (a linker version script: symbols of
+# static libraries it links, Eigen's templates, the linker's section bounds stay inside), and
+# the build fails when the entry is missing.
+# (A global property: the function is called from other directories than the one including this.)
+set_property(GLOBAL PROPERTY gnclab_plugin_cmake_dir "${CMAKE_CURRENT_LIST_DIR}")
+
 function(gnc_add_plugin name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "OUTPUT_DIRECTORY" "SOURCES")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "C" "OUTPUT_DIRECTORY" "SOURCES")
   if(NOT arg_SOURCES)
     message(FATAL_ERROR "gnc_add_plugin(${name}): SOURCES is required")
   endif()
+  get_property(languages GLOBAL PROPERTY ENABLED_LANGUAGES)
+  if(NOT arg_C AND NOT "CXX" IN_LIST languages)
+    message(FATAL_ERROR "gnc_add_plugin(${name}): this project does not enable C++; for C sources "
+                        "write gnc_add_plugin(${name} C SOURCES ...) and define the entry with "
+                        "GNC_PLUGIN_ENTRY(count, at) from gnclab/plugin_api.h")
+  endif()
 
-  set(entry "${CMAKE_CURRENT_BINARY_DIR}/${name}_gnclab_entry.cpp")
-  file(GENERATE OUTPUT "${entry}" CONTENT "#include <gnclab/plugin_entry.hpp>\n")
+  set(sources ${arg_SOURCES})
+  if(NOT arg_C)
+    set(entry "${CMAKE_CURRENT_BINARY_DIR}/${name}_gnclab_entry.cpp")
+    file(GENERATE OUTPUT "${entry}" CONTENT "#include <gnclab/plugin_entry.hpp>\n")
+    list(APPEND sources "${entry}")
+  endif()
+  set(exports "${CMAKE_CURRENT_BINARY_DIR}/gnclab_plugin_exports.map")
+  if(NOT EXISTS "${exports}")
+    file(WRITE "${exports}" "{\n  global: gnclab_plugin_entry;\n  local: *;\n};\n")
+  endif()
 
-  add_library(${name} MODULE ${arg_SOURCES} "${entry}")
+  add_library(${name} MODULE ${sources})
   target_link_libraries(${name} PRIVATE gnclab::plugin_api)
-  target_compile_features(${name} PRIVATE cxx_std_20)
+  if(NOT arg_C)
+    target_compile_features(${name} PRIVATE cxx_std_20)
+  endif()
   set_target_properties(${name} PROPERTIES
     PREFIX "" SUFFIX ".so"
-    C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-  target_link_options(${name} PRIVATE "LINKER:-z,defs")
+    C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+    LINK_DEPENDS "${exports}")
+  target_link_options(${name} PRIVATE "LINKER:-z,defs" "LINKER:--version-script=${exports}")
   if(arg_OUTPUT_DIRECTORY)
     set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${arg_OUTPUT_DIRECTORY}")
   endif()
+  get_property(cmake_dir GLOBAL PROPERTY gnclab_plugin_cmake_dir)
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND "${CMAKE_COMMAND}" "-DLIBRARY=$<TARGET_FILE:${name}>" "-DNM=${CMAKE_NM}"
+            -P "${cmake_dir}/gnclabCheckExports.cmake"
+    VERBATIM)
 
   add_library(${name}_static OBJECT EXCLUDE_FROM_ALL ${arg_SOURCES})
   target_link_libraries(${name}_static PUBLIC gnclab::plugin_api)
-  target_compile_features(${name}_static PRIVATE cxx_std_20)
+  if(NOT arg_C)
+    target_compile_features(${name}_static PRIVATE cxx_std_20)
+  endif()
   target_compile_definitions(${name}_static PRIVATE GNC_PLUGIN_STATIC)
 endfunction()

@@ -51,6 +51,7 @@ class Waypoint {
     cycle_ = std::strcmp(p.string("at_end"), "cycle") == 0;
     yaw_rad_ = float(p.real("yaw_rad"));
     index_signal_ = in.host.signal("waypoint_index", "");
+    host_ = in.host;
     reset();
     return GNC_OK;
   }
@@ -59,11 +60,14 @@ class Waypoint {
     index_ = 0;
     inside_ = false;
     entered_s_ = 0.0f;
+    reached_ = 0;
+    complete_ = false;
+    reported_ = false;
   }
 
   gnc_status step(const gnc_context& context, const gnc_state& state, gnc_state& reference) {
     const bool last = index_ + 1 == count_;
-    if (!(last && !cycle_)) {
+    if (!complete_) {
       float distance_squared = 0.0f;
       for (unsigned i = 0; i < 3; ++i) {
         const float d = state.pos_I_m[i] - waypoints_[index_][i];
@@ -76,9 +80,17 @@ class Waypoint {
         entered_s_ = context.time_s;
       }
       if (inside_ && context.time_s - entered_s_ >= dwell_s_) {
-        index_ = last ? 0 : index_ + 1;
+        // Reached: its dwell is over. The last one of a "hold" mission completes it and is held.
+        reached_ = cycle_ ? (reached_ + 1 < count_ ? reached_ + 1 : count_) : index_ + 1;
+        complete_ = last && !cycle_;
+        if (!complete_) index_ = last ? 0 : index_ + 1;
         inside_ = false;  // the next waypoint's dwell starts when it is reached
+        reported_ = false;
       }
+    }
+    if (!reported_) {
+      host_.report_mission(reached_, count_, complete_);
+      reported_ = true;
     }
     index_signal_.set(float(index_));
     reference = {};
@@ -95,6 +107,10 @@ class Waypoint {
   bool cycle_ = false;
   float yaw_rad_ = 0.0f;
   gnc::Signal index_signal_;
+  gnc::Host host_{nullptr};
+  unsigned reached_ = 0;   // waypoints whose dwell is over (a cycle counts each once)
+  bool complete_ = false;  // the last waypoint of a "hold" mission reached
+  bool reported_ = false;  // the host has the current progress
   unsigned index_ = 0;
   bool inside_ = false;
   float entered_s_ = 0.0f;  // time_s of the tick the vehicle entered the current neighbourhood

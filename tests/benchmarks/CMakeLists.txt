@@ -1,5 +1,6 @@
 # Benchmarks print figures; they are not tests (nothing here asserts a time). Run on demand:
 #   build/bin/bench_gnclab
+gnc_label_tests(quick)
 add_executable(bench_gnclab bench_gnclab.cpp)
 target_link_libraries(bench_gnclab PRIVATE gnclab_run gnclab_plugins_lib fmt::fmt)
 target_include_directories(bench_gnclab PRIVATE "${PROJECT_SOURCE_DIR}/plugins")

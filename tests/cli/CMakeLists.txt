@@ -1,4 +1,5 @@
 # End-to-end CLI tests: every user error gives one clear line on stderr and the right exit code.
+gnc_label_tests(quick)
 set(expect "${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh")
 set(bad "${CMAKE_CURRENT_SOURCE_DIR}/bad")
 set(fixtures "${CMAKE_BINARY_DIR}/tests/host/fixtures")
@@ -32,14 +33,30 @@ cli_error(missing_plugin_folder 1 "missing_plugin_folder\\.toml:2:[0-9]+: .*no_s
           COMMAND check ${t}/missing_plugin_folder.toml)
 cli_error(missing_plugin_path_folder 1 "GNC_PLUGIN_PATH: .*no_such_folder' does not exist"
           ENV "GNC_PLUGIN_PATH=/nonexistent/no_such_folder" COMMAND plugins)
-cli_error(other_abi_major 1 "wrong_abi\\.so: plugin ABI 99\\.0 is not compatible"
+# A library that cannot be used is one warning and disables nothing else (exit 0, the
+# built-ins listed or flown).
+cli_error(other_abi_major 0 "^gnclab: warning: skipped .*wrong_abi\\.so: plugin ABI 99\\.0 is not compatible"
           ENV "GNC_PLUGIN_PATH=${fixtures}/wrong_abi" COMMAND plugins)
-cli_error(not_a_shared_library 1 "notes\\.so: not a shared library"
+cli_error(not_a_shared_library 0 "^gnclab: warning: skipped .*notes\\.so: not a shared library \\(not an ELF file"
           ENV "GNC_PLUGIN_PATH=${fixtures}/not_a_library" COMMAND plugins)
-cli_error(not_a_plugin 1 "not_a_plugin\\.so: not a gnclab plugin"
+cli_error(not_a_plugin 0 "^gnclab: warning: skipped .*not_a_plugin\\.so: not a gnclab plugin"
           ENV "GNC_PLUGIN_PATH=${fixtures}/not_a_plugin" COMMAND plugins)
-cli_error(duplicate_ids 1 "duplicate plugin id 'test\\.duplicate': in .*duplicate_one\\.so and in .*duplicate_two\\.so"
-          ENV "GNC_PLUGIN_PATH=${fixtures}/duplicates" COMMAND plugins)
+cli_error(null_unit_spec 0 "^gnclab: warning: skipped .*bad_spec_1\\.so: plugin #0 'test\\.bad_spec': parameter 'gain': unit is NULL"
+          ENV "GNC_PLUGIN_PATH=${fixtures}/bad_spec_1" COMMAND plugins)
+cli_error(stale_library_beside_a_builtin_run 0 "^gnclab: warning: skipped .*wrong_abi\\.so"
+          ENV "GNC_PLUGIN_PATH=${fixtures}/wrong_abi" COMMAND run scenarios/verification/motors_1_2.toml --no-log -o "${CMAKE_CURRENT_BINARY_DIR}/out/stale")
+# (two lines on stderr: the warning, then the error)
+add_test(NAME cli.unknown_plugin_names_the_skipped COMMAND sh -c
+  "out=$(\"$0\" check tests/cli/bad/unknown_plugin.toml 2>&1); code=$?; echo \"$out\"; [ $code = 1 ] && echo \"$out\" | grep -Eq \"$1\""
+  $<TARGET_FILE:gnclab> "unknown_plugin\\.toml:11:[0-9]+: .*searched .*; skipped 1 unusable library there \\(wrong_abi\\.so\\)")
+set_tests_properties(cli.unknown_plugin_names_the_skipped PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+  ENVIRONMENT "GNC_PLUGIN_PATH=${fixtures}/wrong_abi")
+# Two libraries with one id: both listed; an error only when the id is selected.
+add_test(NAME cli.duplicate_ids_listed COMMAND gnclab plugins)
+set_tests_properties(cli.duplicate_ids_listed PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH=${fixtures}/duplicates"
+  PASS_REGULAR_EXPRESSION "test\\.duplicate .*duplicate_one\\.so.*test\\.duplicate .*duplicate_two\\.so")
+cli_error(duplicate_ids_selected 1 "duplicate_id\\.toml:11:[0-9]+: .*duplicate plugin id 'test\\.duplicate': in .*duplicate_one\\.so and in .*duplicate_two\\.so"
+          ENV "GNC_PLUGIN_PATH=${fixtures}/duplicates" COMMAND check ${t}/duplicate_id.toml)
 cli_error(plugin_init_fails 1 "init_fails\\.toml:11:[0-9]+: controller 'test\\.init_fails': init failed: gain must be > 0, got -2"
           ENV "GNC_PLUGIN_PATH=${fixtures}/faulty" COMMAND run ${t}/init_fails.toml -o "${CMAKE_CURRENT_BINARY_DIR}/out/init_fails")
 cli_error(check_runs_plugin_init 1 "init_fails\\.toml:11:[0-9]+: controller 'test\\.init_fails': init failed: gain must be > 0"
@@ -65,10 +82,36 @@ cli_error(usage_missing_scenario 2 "gnclab run: missing SCENARIO" COMMAND run)
 cli_error(usage_unknown_command 2 "unknown command 'fly'" COMMAND fly)
 cli_error(usage_unknown_option 2 "unknown option '--fast'" COMMAND run scenarios/demo/hover_waypoints.toml --fast)
 
-foreach(cmd run check plugins)
-  add_test(NAME cli.help_${cmd} COMMAND gnclab ${cmd} --help)
-  set_tests_properties(cli.help_${cmd} PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab ${cmd}")
+# One wording and exit code 2 for a malformed command line, whichever the command.
+cli_error(usage_compare_missing_scenario 2 "^gnclab compare: missing SCENARIO \\(see gnclab compare --help\\)$" COMMAND compare)
+cli_error(usage_plugins_unknown_option 2 "^gnclab plugins: unknown option '--yaml' \\(see gnclab plugins --help\\)$" COMMAND plugins --yaml)
+cli_error(usage_check_second_scenario 2 "^gnclab check: unexpected argument 'b\\.toml' \\(see gnclab check --help\\)$" COMMAND check a.toml b.toml)
+cli_error(usage_firmware_missing_action 2 "^gnclab firmware: missing the sub-command \\(see gnclab firmware --help\\)$" COMMAND firmware)
+cli_error(usage_bench_fit_missing_file 2 "^gnclab bench fit: missing MEASUREMENTS\\.csv \\(see gnclab bench fit --help\\)$" COMMAND bench fit)
+cli_error(usage_negative_seed 2 "^gnclab run: --seed: expected a whole number >= 0, got '-1'" COMMAND run scenarios/demo/hover_waypoints.toml --seed -1)
+cli_error(usage_seeds_and_seed_list 2 "^gnclab compare: --seeds excludes --seed-list" COMMAND compare scenarios/demo/hover_waypoints.toml --seeds 2 --seed-list 1,2)
+cli_error(usage_seeds_over_the_maximum 2 "^gnclab compare: --seeds: Value 1000000000 not in range 1 to 1000000" COMMAND compare scenarios/demo/hover_waypoints.toml --seeds 1000000000)
+cli_error(usage_timeout_overflow 2 "^gnclab compare: --timeout: expected seconds > 0 and at most 1e\\+06, got '1e10'" COMMAND compare scenarios/demo/hover_waypoints.toml --timeout 1e10)
+cli_error(usage_duration_infinite 2 "^gnclab firmware sitl: --duration: expected seconds > 0 and at most 86400, got 'inf'" COMMAND firmware sitl scenarios/demo/hover_waypoints.toml --duration inf)
+
+# --help for every command, generated from the same definitions as the parser.
+foreach(cmd run check plugins compare report "bench fit")
+  string(REPLACE " " "_" test_name "${cmd}")
+  string(REPLACE " " ";" args "${cmd}")
+  add_test(NAME cli.help_${test_name} COMMAND gnclab ${args} --help)
+  set_tests_properties(cli.help_${test_name} PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab ${cmd} \\[OPTIONS\\]")
 endforeach()
+add_test(NAME cli.version COMMAND gnclab --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^gnclab [0-9]+\\.[0-9]+\\.[0-9]+ \\(git [0-9a-f]+(-dirty)?|unknown\\)")
+# --opt=value beside --opt value, and -j beside --jobs.
+add_test(NAME cli.option_equals_form COMMAND sh -c
+  "rm -rf \"$1\" && \"$0\" run scenarios/verification/motors_1_2.toml --output=\"$1\" --no-log && test -s \"$1/metrics.json\" && test ! -e \"$1/log.csv\""
+  $<TARGET_FILE:gnclab> "${CMAKE_CURRENT_BINARY_DIR}/out/equals_form")
+set_tests_properties(cli.option_equals_form PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+add_test(NAME cli.compare_short_jobs_option COMMAND sh -c
+  "rm -rf \"$1\" && \"$0\" compare scenarios/verification/motors_1_2.toml -j 1 --seeds=2 --no-log -o \"$1\" && test -s \"$1/runs.csv\""
+  $<TARGET_FILE:gnclab> "${CMAKE_CURRENT_BINARY_DIR}/out/short_jobs")
+set_tests_properties(cli.compare_short_jobs_option PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
 
 # The happy paths: run writes its outputs; plugins lists the built-ins as text and JSON.
 add_test(NAME cli.run_writes_log_and_metrics COMMAND sh -c
@@ -78,7 +121,7 @@ set_tests_properties(cli.run_writes_log_and_metrics PROPERTIES WORKING_DIRECTORY
 add_test(NAME cli.plugins_lists_builtins COMMAND gnclab plugins)
 set_tests_properties(cli.plugins_lists_builtins PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH="
   PASS_REGULAR_EXPRESSION "gnclab\\.pid_cascaded.*gnclab\\.setpoint_schedule.*gnclab\\.verbatim.*gnclab\\.waypoint")
-add_test(NAME cli.plugins_json COMMAND sh -c "\"$0\" plugins --json | python3 -c 'import json,sys; d=json.load(sys.stdin); ids=[p[\"id\"] for p in d]; assert \"gnclab.waypoint\" in ids and all(p[\"parameters\"] is not None for p in d), ids'"
+add_test(NAME cli.plugins_json COMMAND sh -c "\"$0\" plugins --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"schema_version\"] == 1; d=d[\"plugins\"]; ids=[p[\"id\"] for p in d]; assert \"gnclab.waypoint\" in ids and all(p[\"parameters\"] is not None for p in d), ids'"
   $<TARGET_FILE:gnclab>)
 set_tests_properties(cli.plugins_json PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH=")
 
@@ -91,3 +134,10 @@ add_test(NAME cli.run_table_events COMMAND $<TARGET_FILE:gnclab> run scenarios/f
          --no-log -o "${CMAKE_CURRENT_BINARY_DIR}/run_table_events" WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
 set_tests_properties(cli.run_table_events PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH="
   PASS_REGULAR_EXPRESSION "x_settling_time +never\n.*recovery_entered +16\\.[0-9]+ s\n.*shutdown +16\\.[0-9]+ s\n")
+
+# The versioned outputs read as plain tables in pandas and numpy (Debian's python3 has them).
+add_test(NAME cli.outputs_read_by_pandas_and_numpy
+  COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/outputs_read_by_pandas_and_numpy.py"
+    $<TARGET_FILE:gnclab> "${CMAKE_CURRENT_BINARY_DIR}/out/pandas")
+set_tests_properties(cli.outputs_read_by_pandas_and_numpy PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+  ENVIRONMENT "GNC_PLUGIN_PATH=")

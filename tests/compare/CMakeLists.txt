@@ -1,5 +1,6 @@
 # gnclab compare: doctest for the pure parts, end-to-end ctest for the command.
 # Controllers that segfault, hang or return NaN, in their own folder: no other test sees them.
+gnc_label_tests(quick)
 set(fixtures "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 gnc_add_plugin(compare_misbehaving SOURCES fixtures/misbehaving.cpp OUTPUT_DIRECTORY "${fixtures}")
 
@@ -35,7 +36,7 @@ compare_error(variant_unknown_key 1 "variant 'heavy': .*unknown_key\\.toml:14:1:
   COMMAND ${s}/unknown_key.toml -o ${o})
 compare_error(zero_seeds_in_scenario 1 "zero_seeds\\.toml:[0-9]+:[0-9]+: monte_carlo\\.seeds: zero seeds"
   COMMAND ${s}/zero_seeds.toml -o ${o})
-compare_error(zero_seeds_option 2 "--seeds 0: zero seeds" COMMAND ${s}/identical.toml --seeds 0 -o ${o})
+compare_error(zero_seeds_option 2 "^gnclab compare: --seeds: Value 0 not in range 1 to 1000000" COMMAND ${s}/identical.toml --seeds 0 -o ${o})
 compare_error(output_folder_not_writable 1 "cannot create the output folder '/proc/gnclab_cannot_write_here"
   COMMAND ${s}/identical.toml -o /proc/gnclab_cannot_write_here)
 compare_error(duplicate_variant_names 1 "two variants are named 'a'" COMMAND ${s}/identical.toml ${s}/identical.toml -o ${o})

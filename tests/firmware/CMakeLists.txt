@@ -3,6 +3,7 @@
 # loop: the SITL image's log equals the simulator's own; the demo flown processor-in-the-loop
 # under QEMU tracks SITL; the nano33ble image meets its budget. The images these tests fly are
 # built with the project (target firmware_test_images), so each test only flies.
+gnc_label_tests(firmware)
 
 gnc_add_test(test_firmware
   SOURCES link_test.cpp esc_test.cpp state_machine_test.cpp app_test.cpp generator_test.cpp
@@ -65,6 +66,7 @@ endforeach()
 # track SITL within 5 cm; the lockstep UART carries about 80 ticks a second on this machine.
 gnc_firmware_test(pil_tracks_sitl.demo python3 "${here}/pil_tracks_sitl.py" $<TARGET_FILE:gnclab>
   ${demo} "${out}/demo" 15 0.05)
+set_tests_properties(firmware.pil_tracks_sitl.demo PROPERTIES LABELS pil)
 # Both fly the demo's SITL image from out/demo/sitl: one at a time under ctest -j.
 set_tests_properties(firmware.pil_tracks_sitl.demo firmware.sitl_log_equals_simulator.demo
   PROPERTIES RESOURCE_LOCK firmware_demo_sitl)
@@ -72,6 +74,7 @@ set_tests_properties(firmware.pil_tracks_sitl.demo firmware.sitl_log_equals_simu
 # its flight step stays within the 100,000-instruction budget.
 gnc_firmware_test(pil_step_budget.sim3 sh "${here}/pil_step_budget.sh" $<TARGET_FILE:gnclab>
   ${sim3} "${out}/sim3/pil" 8 100000)
+set_tests_properties(firmware.pil_step_budget.sim3 PROPERTIES LABELS pil)
 # The nano33ble image of the Sim 3 set meets 256 KB flash and 64 KB RAM.
 gnc_firmware_test(nano33ble_budget.sim3 $<TARGET_FILE:gnclab> firmware build ${sim3}
   --board nano33ble -o "${out}/sim3/nano33ble")
@@ -93,7 +96,9 @@ set_tests_properties(firmware.plugin_without_static_build_is_refused PROPERTIES
 gnc_firmware_test(usage_unknown_board "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 2
   "unknown board 'arduino'" -- $<TARGET_FILE:gnclab> firmware build ${demo} --board arduino)
 gnc_firmware_test(help $<TARGET_FILE:gnclab> firmware --help)
-set_tests_properties(firmware.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab firmware build")
+set_tests_properties(firmware.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab firmware .*build.*sitl.*pil")
+gnc_firmware_test(help_build $<TARGET_FILE:gnclab> firmware build --help)
+set_tests_properties(firmware.help_build PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab firmware build .*SCENARIO.*--board BOARD")
 
 # ---- fuzzing -----------------------------------------------------------------------------------
 # The link decoder under libFuzzer (clang, with address and undefined-behaviour sanitizers),

@@ -1,10 +1,15 @@
 # Plugin libraries that are wrong on purpose, each in its own folder so that no other test
 # (or the built-in folder) ever sees them.
+gnc_label_tests(quick)
 set(fixtures "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 add_library(fixture_wrong_abi MODULE fixtures/wrong_abi.c)
 target_link_libraries(fixture_wrong_abi PRIVATE gnclab::plugin_api)
 set_target_properties(fixture_wrong_abi PROPERTIES PREFIX "" OUTPUT_NAME wrong_abi
   LIBRARY_OUTPUT_DIRECTORY "${fixtures}/wrong_abi" C_VISIBILITY_PRESET hidden)
+add_library(fixture_newer_minor MODULE fixtures/newer_minor.c)
+target_link_libraries(fixture_newer_minor PRIVATE gnclab::plugin_api)
+set_target_properties(fixture_newer_minor PROPERTIES PREFIX "" OUTPUT_NAME newer_minor
+  LIBRARY_OUTPUT_DIRECTORY "${fixtures}/newer_minor" C_VISIBILITY_PRESET hidden)
 add_library(fixture_not_a_plugin MODULE fixtures/not_a_plugin.c)
 set_target_properties(fixture_not_a_plugin PROPERTIES PREFIX "" OUTPUT_NAME not_a_plugin
   LIBRARY_OUTPUT_DIRECTORY "${fixtures}/not_a_plugin" C_VISIBILITY_PRESET hidden)
@@ -19,10 +24,20 @@ add_library(fixture_unresolved MODULE fixtures/unresolved.cpp "${CMAKE_CURRENT_B
 target_link_libraries(fixture_unresolved PRIVATE gnclab::plugin_api)
 set_target_properties(fixture_unresolved PROPERTIES PREFIX "" OUTPUT_NAME unresolved
   LIBRARY_OUTPUT_DIRECTORY "${fixtures}/unresolved" CXX_VISIBILITY_PRESET hidden)
-add_custom_target(test_fixtures DEPENDS fixture_wrong_abi fixture_not_a_plugin duplicate_one
-  duplicate_two faulty fixture_unresolved)
+# Parameter specs the host refuses at load: 1 a NULL unit, 2 a default outside its range, 3 a
+# name that is not an identifier.
+foreach(bad 1 2 3)
+  add_library(fixture_bad_spec_${bad} MODULE fixtures/bad_spec.c)
+  target_link_libraries(fixture_bad_spec_${bad} PRIVATE gnclab::plugin_api)
+  target_compile_definitions(fixture_bad_spec_${bad} PRIVATE BAD_SPEC=${bad})
+  set_target_properties(fixture_bad_spec_${bad} PROPERTIES PREFIX "" OUTPUT_NAME bad_spec_${bad}
+    LIBRARY_OUTPUT_DIRECTORY "${fixtures}/bad_spec_${bad}" C_VISIBILITY_PRESET hidden)
+  list(APPEND bad_spec_fixtures fixture_bad_spec_${bad})
+endforeach()
+add_custom_target(test_fixtures DEPENDS fixture_wrong_abi fixture_newer_minor fixture_not_a_plugin duplicate_one
+  duplicate_two faulty fixture_unresolved ${bad_spec_fixtures})
 
-gnc_add_test(test_host SOURCES registry_test.cpp simulation_test.cpp csv_log_test.cpp
+gnc_add_test(test_host SOURCES registry_test.cpp simulation_test.cpp csv_log_test.cpp json_test.cpp
   LIBS gnclab_run gnclab_scenario gnclab_plugin_host)
 add_dependencies(test_host test_fixtures gnc_guidance gnc_controllers gnc_estimators)
 target_compile_definitions(test_host PRIVATE

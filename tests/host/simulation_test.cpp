@@ -1,5 +1,6 @@
 // Whole runs through the runner: scenario files, loaded plugins, the flight core and the
 // simulator together.
+#include <algorithm>
 #include <cmath>
 #include <doctest/doctest.h>
 #include <fmt/format.h>
@@ -339,6 +340,84 @@ TEST_CASE("a plugin that fails in step stops the run with its own message") {
       fly(file, nullptr, registry_with({fs::path(GNCLAB_FIXTURES_DIR) / "faulty"}));
   CHECK(r.status == RunStatus::plugin_failed);
   CHECK(r.message.find("actuator model diverged at tick 60") != std::string::npos);  // 60/119 >= 0.5 s
+}
+
+TEST_CASE("a step status the ABI does not define (42) is a failure, not a success") {
+  const fs::path file = faulty_controller_scenario("status_42", "test.status_42");
+  const gnc::run::RunResult r =
+      fly(file, nullptr, registry_with({fs::path(GNCLAB_FIXTURES_DIR) / "faulty"}));
+  CHECK(r.status == RunStatus::plugin_failed);
+  CHECK(r.message.find("test.status_42") != std::string::npos);
+  CHECK(r.end_time_s == doctest::Approx(60.0 / 119));  // the first tick at or after 0.5 s
+}
+
+TEST_CASE("debug signals are scoped to the plugin that declared them; bad declarations are refused") {
+  // The controller sets handle 1 (it declared one signal, handle 0) and -1 every tick: before,
+  // handles were global and 1 could overwrite another plugin's signal.
+  const fs::path file = write_scenario("signal_mistakes", R"(
+[vehicle]
+preset = "thesis-quad"
+[simulation]
+duration_s = 1.0
+[initial]
+position_m = [0.0, 0.0, -1.0]
+[flight_computer]
+calibration_s = 0.0
+[guidance]
+plugin = "gnclab.waypoint"
+waypoints_m = [[0.0, 0.0, -1.0], [1.0, 0.0, -1.0]]
+[controller]
+plugin = "test.signal_mistakes"
+)");
+  MemoryLog log;
+  const gnc::run::RunResult r = fly(file, &log, registry_with({fs::path(GNCLAB_FIXTURES_DIR) / "faulty"}));
+  REQUIRE(r.status == RunStatus::completed);
+  REQUIRE(log.has("guidance.waypoint_index"));
+  REQUIRE(log.has("controller.thrust_N"));
+  CHECK(!log.has("controller.late"));
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    CHECK(log.at(i, "guidance.waypoint_index") == 0);  // never the controller's 999
+    CHECK(log.at(i, "controller.thrust_N") == doctest::Approx(0.588 * 9.81));
+  }
+  const auto said = [&](const std::string& text) {
+    return std::any_of(r.plugin_warnings.begin(), r.plugin_warnings.end(),
+                       [&](const std::string& w) { return w.find(text) != std::string::npos; });
+  };
+  CHECK(said("warning: controller 'test.signal_mistakes': declare_signal refused: the name 'a,b' must match"));
+  CHECK(said("declare_signal refused: signals are declared in init only"));
+  CHECK(said("set_signal with a handle it did not declare (1 first), "));
+}
+
+TEST_CASE("an estimator changes only the state fields it declares in writes_state") {
+  const auto scenario = [](const std::string& name, const std::string& extra) {
+    return write_scenario(name, R"(
+[vehicle]
+preset = "thesis-quad"
+[simulation]
+duration_s = 2.0
+feedback = "truth"
+[flight_computer]
+calibration_s = 0.0
+[guidance]
+plugin = "gnclab.go_to_point"
+position_m = [0.0, 0.0, -1.0]
+[[navigation]]
+plugin = "gnclab.altitude_kf"
+)" + extra + R"(
+[controller]
+plugin = "gnclab.pid_cascaded"
+)");
+  };
+  MemoryLog alone, with_undeclared;
+  const auto registry = [] { return registry_with({fs::path(GNCLAB_FIXTURES_DIR) / "faulty"}); };
+  REQUIRE(fly(scenario("kf_alone", ""), &alone, registry()).status == RunStatus::completed);
+  REQUIRE(fly(scenario("kf_then_undeclared", "[[navigation]]\nplugin = \"test.writes_undeclared\"\n"),
+              &with_undeclared, registry()).status == RunStatus::completed);
+  REQUIRE(alone.size() == with_undeclared.size());
+  for (std::size_t i = 0; i < alone.size(); ++i) {
+    CHECK(with_undeclared.at(i, "est_z_m") == alone.at(i, "est_z_m"));  // altitude_kf's, not 6.1
+    CHECK(with_undeclared.at(i, "est_phi_rad") == 0);                   // its declared field
+  }
 }
 
 TEST_CASE("a plugin whose init fails: the run does not start, its message is shown") {

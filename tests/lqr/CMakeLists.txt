@@ -1,5 +1,6 @@
 # The LQR library (Riccati solvers, hover model, design) and the two LQR controller plugins,
 # the latter through their static descriptors and the loadable gnc_lqr.so.
+gnc_label_tests(quick)
 gnc_add_test(test_lqr
   SOURCES test_riccati.cpp test_design.cpp test_plugins.cpp
   LIBS gnc_lqr_static gnc_lqr_math gnclab_plugins_lib ${CMAKE_DL_LIBS})

@@ -1,5 +1,6 @@
 # The built-in plugins, driven through their static descriptors (the firmware build) and, for
 # the library entries, the loadable modules themselves.
+gnc_label_tests(quick)
 gnc_add_test(test_plugins
   SOURCES test_pid.cpp test_angle.cpp test_descriptors.cpp test_controllers.cpp test_guidance.cpp
           test_estimators.cpp

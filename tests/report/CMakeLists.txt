@@ -1,5 +1,6 @@
 # The report: unit tests of its parts, the report command's errors, and the whole chain (fly the
 # demo, write its report, open it in headless Chromium) end to end.
+gnc_label_tests(quick)
 gnc_add_test(test_report SOURCES decimate_test.cpp reader_test.cpp page_test.cpp LIBS gnclab_report)
 target_compile_definitions(test_report PRIVATE GNCLAB_REPORT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 
@@ -15,17 +16,17 @@ report_error(error_missing_folder 1 "'tests/report/fixtures/no_such_run' is not 
 report_error(error_no_log 1 "no log\\.csv in 'tests/report/fixtures/metrics_only'" ${f}/metrics_only)
 report_error(error_malformed_csv 1 "malformed_log/log\\.csv:4: 2 values, the header has 3 columns"
              ${f}/malformed_log -o "${out}/malformed.html")
-report_error(error_malformed_metrics 1 "bad_metrics/metrics\\.json: line 3, column 1: expected"
+report_error(error_malformed_metrics 1 "bad_metrics/metrics\\.json: line 3, column 1: syntax error"
              ${f}/bad_metrics -o "${out}/bad_metrics.html")
 report_error(error_unwritable_output 1 "cannot write '/proc/gnclab_cannot_write_here/report\\.html'"
              ${f}/tiny_run -o /proc/gnclab_cannot_write_here/report.html)
 report_error(usage_missing_run_dir 2 "gnclab report: missing RUN_DIR")
 add_test(NAME report.help COMMAND gnclab report --help)
-set_tests_properties(report.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab report RUN_DIR")
+set_tests_properties(report.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab report \\[OPTIONS\\] RUN_DIR")
 
 # Needs the built-in plugins the demo flies with, and Chromium (third_party/setup.sh).
 add_test(NAME report.demo_opens_in_headless_chromium
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/browser_check.sh" $<TARGET_FILE:gnclab> "${out}/demo"
          WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
 # Chromium starts slowly on a loaded 2-core machine; the test itself takes a few seconds.
-set_tests_properties(report.demo_opens_in_headless_chromium PROPERTIES TIMEOUT 600)
+set_tests_properties(report.demo_opens_in_headless_chromium PROPERTIES TIMEOUT 600 LABELS browser)

@@ -33,7 +33,7 @@ for id in position_x position_y position_height trajectory_xy velocity_vx veloci
   grep -q "id=\"chart-$id\"><div class=\"uplot" "$out/dom.html" || fail "chart $id not drawn"
 done
 if grep -E ':CONSOLE|Uncaught' "$out/console.log"; then fail "the page wrote to the console (above)"; fi
-metrics=$(grep -o '"[a-z_]*": {"value"' "$out/run/metrics.json" | cut -d'"' -f2)
+metrics=$(python3 -c 'import json, sys; print(" ".join(json.load(open(sys.argv[1]))["metrics"]))' "$out/run/metrics.json")
 [ -n "$metrics" ] || fail "no metrics in $out/run/metrics.json"
 for m in $metrics; do
   grep -q "<tr data-metric=\"$m\">" "$out/dom.html" || fail "no table row for metric $m"

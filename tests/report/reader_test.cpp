@@ -72,20 +72,22 @@ TEST_CASE("report: metrics.json gives status, seed and every metric with its uni
     "scenario": "scenarios/demo/hover_waypoints.toml", "name": "Hover \"and\" waypoints",
     "seed": 42, "status": "crashed", "message": "t = 3 s: hit the ground", "end_time_s": 3,
     "ticks": 357, "metrics": {"flown": {"value": 3, "unit": "s"},
-                              "x_settling_time": {"value": null, "unit": "s"}}})");
+                              "x_settling_time": {"value": "never", "unit": "s"},
+                              "position_rms_error": {"value": "NaN", "unit": "m"}}})");
   CHECK(m.scenario_file == "scenarios/demo/hover_waypoints.toml");
   CHECK(m.name == "Hover \"and\" waypoints");
   CHECK(m.seed == 42);
   CHECK(m.status == "crashed");
   CHECK(m.message == "t = 3 s: hit the ground");
-  REQUIRE(m.metrics.size() == 2);
+  REQUIRE(m.metrics.size() == 3);
   CHECK(m.metrics[0].name == "flown");
   CHECK(m.metrics[0].unit == "s");
-  CHECK(std::isnan(m.metrics[1].value));
+  CHECK(m.metrics[1].value == -1);  // never settled: the sentinel the tables print as "never"
+  CHECK(std::isnan(m.metrics[2].value));
 }
 
 TEST_CASE("report: malformed metrics.json is an error naming line and column") {
   CHECK(error_of([] { parse_metrics_json("{\n  \"seed\": 1\n  \"status\": \"completed\"\n}"); }) ==
-        "line 3, column 3: expected ',' or '}'");
+        "line 3, column 10: syntax error while parsing object - unexpected string literal; expected '}'");
   CHECK(error_of([] { parse_metrics_json("[1, 2]"); }) == "line 1, column 1: expected an object");
 }

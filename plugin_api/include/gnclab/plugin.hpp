@@ -156,6 +156,13 @@ class Host {
   Signal signal(const char* name, const char* unit) const {
     return {host_, host_->declare_signal(host_->context, name, unit)};
   }
+  const gnc_host* abi() const { return host_; }  // the C struct it wraps, valid until fini
+  // [rt] Guidance: the mission's progress, on the tick it changes (gnc_host.report_mission).
+  // Does nothing on a host of ABI minor 0, which has no such service.
+  void report_mission(uint32_t reached, uint32_t total, bool complete) const {
+    if (GNC_HAS_FIELD(host_, gnc_host, report_mission) && host_->report_mission)
+      host_->report_mission(host_->context, reached, total, complete ? 1 : 0);
+  }
   void info(const char* message) const { host_->log(host_->context, GNC_LOG_INFO, message); }
   void warning(const char* message) const { host_->log(host_->context, GNC_LOG_WARNING, message); }
   void error(const char* message) const { host_->log(host_->context, GNC_LOG_ERROR, message); }
@@ -237,7 +244,7 @@ struct Adapter {
       const Init in{Params{specs(), spec_count(), values}, *vehicle, Host{host}, error,
                     error_size};
       const gnc_status status = h->plugin.init(in);
-      if (status == GNC_FAILED) {
+      if (GNC_STATUS_FAILED(status)) {
         h->~Holder<P>();
         if (error_size && !error[0]) std::snprintf(error, error_size, "init failed");
       }
@@ -250,8 +257,16 @@ struct Adapter {
     })
   }
 
-  static void reset(void* memory) { holder(memory)->plugin.reset(); }
-  static void fini(void* memory) { holder(memory)->~Holder<P>(); }
+  // reset and fini return nothing: an exception is reported and goes no further than here.
+  static void reset(void* memory) {
+    GNC_DETAIL_TRY { holder(memory)->plugin.reset(); }
+    GNC_DETAIL_CATCH({ report(holder(memory)->host, what); })
+  }
+  static void fini(void* memory) {
+    const gnc_host* host = holder(memory)->host;
+    GNC_DETAIL_TRY { holder(memory)->~Holder<P>(); }
+    GNC_DETAIL_CATCH({ report(host, what); })
+  }
 
   static gnc_status guidance_step(void* memory, const gnc_context* context,
                                   const gnc_state* state, gnc_state* reference) {

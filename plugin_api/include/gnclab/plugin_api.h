@@ -5,9 +5,16 @@
  * Compatibility rule: a host accepts a library when
  *     library.abi_major == host.abi_major  &&  library.abi_minor <= host.abi_minor.
  * A major bump changes or removes something; a minor bump only adds (new fields at the end of a
- * struct that carries its own struct_size, new enum values, new param types). Published layouts
- * never change within a major. The host also checks every struct size the library was
- * compiled with (gnc_plugin_entry.layout) against its own.
+ * struct that carries its own struct_size or whose size gnc_abi_layout records, new enum
+ * values, new param types). Published layouts never change within a major: the host knows the
+ * size of every struct at every minor up to its own, checks each size the library was built
+ * with (gnc_plugin_entry.layout) against that minor's, and fills and reads only what both sides
+ * know. A plugin built at minor N runs on every host of minor >= N; to use a field of minor N
+ * on an older host it tests GNC_HAS_FIELD first (gnc_host.abi_minor tells the host's minor).
+ *
+ * Minor 1 (gnclab 0.2) added: gnc_vehicle.rotor_spin, gnc_host.abi_minor and
+ * gnc_host.report_mission, GNC_STATUS_FAILED, GNC_MAX_SIGNALS, GNC_PLUGIN_ENTRY. Minor 0 is
+ * gnclab 0.1's (tests/abi/plugin_api_1_0 keeps it as published).
  *
  * Conventions (binding, from the thesis): inertial frame I with x forward, y right, z down
  * (height = -z); body frame B at the centre of mass, x forward, y right, z down; Euler angles
@@ -20,15 +27,22 @@
  * consumed once, at init.
  *
  * Threading and real-time contract, per function:
- *   [init]  called once per instance, before any step; may allocate nothing the host does not
- *           give it (instance memory is the host's), may be slow (e.g. solve a Riccati equation).
+ *   [init]  called once per instance, before any step (on the board: at boot). May be slow
+ *           (solve a Riccati equation) and may allocate working memory, which fini releases;
+ *           the instance's own state lives in the instance memory the host gives it (the
+ *           firmware places it in static storage).
  *   [rt]    called every flight-computer tick: never allocates, never blocks, never throws,
  *           returns in bounded time.
- * One instance is only ever called from one thread at a time.
+ * Lifetime: init, then any number of steps and resets, then fini exactly once (only after an
+ * init that succeeded). Pointers the host passes (host, vehicle, params) stay valid from init to
+ * fini; the per-step ones (context, state, sensors, reference, command) only during that call.
+ * One instance is only ever called from one thread at a time; different instances may be
+ * called from different threads. Every function pointer of a descriptor is required.
  */
 #ifndef GNCLAB_PLUGIN_API_H
 #define GNCLAB_PLUGIN_API_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #ifdef __cplusplus
@@ -36,17 +50,24 @@ extern "C" {
 #endif
 
 #define GNC_ABI_MAJOR 1u
-#define GNC_ABI_MINOR 0u
+#define GNC_ABI_MINOR 1u
+
+/* True when the struct at `s` (one with a struct_size) is long enough to hold `field`: a field
+ * added in a later minor is read only when the other side was built with it. */
+#define GNC_HAS_FIELD(s, type, field) \
+  ((s)->struct_size >= (uint32_t)(offsetof(type, field) + sizeof(((type *)0)->field)))
 
 /* The one symbol a plugin library exports: a `const gnc_plugin_entry`. */
 #define GNC_ENTRY_SYMBOL "gnclab_plugin_entry"
 
 /* ---------------------------------------------------------------------------------------------
  * Status codes. A step that returns GNC_FAILED stops the run; the plugin should first explain
- * why through gnc_host.log (level GNC_LOG_ERROR).
+ * why through gnc_host.log (level GNC_LOG_ERROR). Any value other than GNC_OK or GNC_WARNING
+ * (42, -1) is a failure too: hosts test GNC_STATUS_FAILED.
  */
 typedef int32_t gnc_status;
 enum { GNC_OK = 0, GNC_WARNING = 1, GNC_FAILED = 2 };
+#define GNC_STATUS_FAILED(status) ((status) != GNC_OK && (status) != GNC_WARNING)
 
 typedef int32_t gnc_kind;
 enum { GNC_KIND_GUIDANCE = 1, GNC_KIND_ESTIMATOR = 2, GNC_KIND_CONTROLLER = 3 };
@@ -130,7 +151,14 @@ typedef struct gnc_vehicle {
   float max_thrust_N[4];   /* per-motor saturation */
   float idle_thrust_N;     /* per-motor floor while armed */
   float flight_rate_hz;    /* nominal flight-computer rate */
+  /* -- minor 1 -- */
+  int32_t rotor_spin[4];   /* M1..M4, seen from above: GNC_SPIN_CW or GNC_SPIN_CCW. A rotor's drag
+                            * torque on the airframe opposes its spin: a clockwise rotor yaws the
+                            * airframe counter-clockwise from above, negative psi (z down), so
+                            * tau_psi = -yaw_coeff_m * sum(rotor_spin[i] * T_i). */
 } gnc_vehicle;
+
+enum { GNC_SPIN_CW = 1, GNC_SPIN_CCW = -1 };
 
 /* ---------------------------------------------------------------------------------------------
  * Parameters. A plugin declares its parameters once (gnc_param_spec); the host validates the
@@ -173,16 +201,33 @@ typedef struct gnc_param_value {
 typedef int32_t gnc_log_level;
 enum { GNC_LOG_INFO = 0, GNC_LOG_WARNING = 1, GNC_LOG_ERROR = 2 };
 
+/* Debug signals: at most GNC_MAX_SIGNALS in one flight (the link's telemetry mask has 64 bits),
+ * shared first come, first served in init order: guidance, the navigation chain in order, the
+ * controller, the recovery controller. */
+#define GNC_MAX_SIGNALS 64u
+
 typedef struct gnc_host {
   uint32_t struct_size;
   void *context; /* opaque, passed back to every callback */
-  /* [init, rt] A message from the plugin. In step, only to explain a warning or a failure. */
+  /* [init, rt] A message from the plugin; the host keeps every level (the first messages of
+   * each instance, then a count). In step, only to explain a warning or a failure. */
   void (*log)(void *context, gnc_log_level level, const char *message);
-  /* [init] Declares a named debug signal (logged and plotted every tick); returns its handle,
-   * or -1 when the host refuses it (e.g. too many signals). */
+  /* [init only] Declares a named debug signal (logged and plotted every tick). The name follows
+   * the parameter-name rule, [a-z][a-z0-9_]{0,31}; the unit is metadata beside it ("" for
+   * none). Returns a handle of this instance's own (0, 1, ... in declaration order), or -1
+   * when the host refuses it (a bad name, a second declaration, outside init, beyond
+   * GNC_MAX_SIGNALS), with a warning saying why. */
   int32_t (*declare_signal)(void *context, const char *name, const char *unit);
-  /* [rt] Sets a declared signal's value for this tick. */
+  /* [rt] Sets one of this instance's signals for this tick. A handle it did not declare is
+   * ignored (and reported once, with the count), so it never sets another plugin's signal. */
   void (*set_signal)(void *context, int32_t handle, float value);
+  /* -- minor 1 (test GNC_HAS_FIELD(host, gnc_host, report_mission) before use) -- */
+  uint32_t abi_minor; /* the host's ABI minor */
+  /* [rt] Guidance: the mission's progress, on the tick it changes: `reached` of `total` goal
+   * points (waypoints, setpoints) reached so far, `complete` 1 once the mission is done (its
+   * last point reached and held as the plugin defines it), else 0. Metrics and compare's
+   * mission success are this outcome where a guidance reports one. */
+  void (*report_mission)(void *context, uint32_t reached, uint32_t total, int32_t complete);
 } gnc_host;
 
 /* ---------------------------------------------------------------------------------------------
@@ -224,7 +269,8 @@ typedef struct gnc_plugin_descriptor {
   void (*fini)(void *instance);
 } gnc_plugin_descriptor;
 
-/* sizeof of each struct as the library was compiled; the host refuses a mismatch. */
+/* sizeof of each struct as the library was compiled; the host refuses one that is not the
+ * published size of the library's minor, naming the struct and both sizes. */
 typedef struct gnc_abi_layout {
   uint32_t state, command, sensors, context, vehicle, param_spec, param_value, host, descriptor;
 } gnc_abi_layout;
@@ -243,6 +289,14 @@ typedef struct gnc_plugin_entry {
   uint32_t (*plugin_count)(void);
   const gnc_plugin_descriptor *(*plugin_at)(uint32_t index);
 } gnc_plugin_entry;
+
+/* The library's one exported symbol, from C or C++: GNC_PLUGIN_ENTRY(count_fn, at_fn) defines
+ * it with this header's version and layout and default visibility (build the rest hidden:
+ * gnc_add_plugin() does). */
+#define GNC_PLUGIN_ENTRY(plugin_count_fn, plugin_at_fn)                                        \
+  __attribute__((visibility("default"))) const gnc_plugin_entry gnclab_plugin_entry = {        \
+      GNC_ABI_MAJOR, GNC_ABI_MINOR, sizeof(gnc_plugin_entry), GNC_ABI_LAYOUT_INIT,             \
+      plugin_count_fn, plugin_at_fn}
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,27 @@
+# cmake -DLIBRARY=<plugin.so> -DNM=<nm> -P gnclabCheckExports.cmake
+# Fails the build unless the plugin library exports gnclab_plugin_entry and nothing else.
+execute_process(COMMAND "${NM}" -D --defined-only "${LIBRARY}" OUTPUT_VARIABLE symbols
+                RESULT_VARIABLE failed)
+if(failed)
+  message(FATAL_ERROR "${LIBRARY}: nm -D failed")
+endif()
+string(REGEX MATCHALL "[^\n]+" lines "${symbols}")
+set(others "")
+set(entry FALSE)
+foreach(line IN LISTS lines)
+  string(REGEX REPLACE "^.* " "" symbol "${line}")
+  if(symbol STREQUAL "gnclab_plugin_entry")
+    set(entry TRUE)
+  else()
+    list(APPEND others "${symbol}")
+  endif()
+endforeach()
+if(NOT entry)
+  message(FATAL_ERROR "${LIBRARY} does not define gnclab_plugin_entry: a C plugin defines it with "
+                      "GNC_PLUGIN_ENTRY(count, at) from gnclab/plugin_api.h; a C++ one with GNC_PLUGIN")
+endif()
+if(others)
+  list(LENGTH others count)
+  list(SUBLIST others 0 5 shown)
+  message(FATAL_ERROR "${LIBRARY} exports ${count} symbols besides gnclab_plugin_entry (${shown} ...)")
+endif()
