@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstring>
 #include <doctest/doctest.h>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -276,4 +277,75 @@ TEST_CASE("firmware link: a frame of another protocol version is rejected") {
   const Received r = receive(wire);
   CHECK(r.types.empty());
   CHECK(r.rejected == 1);
+}
+
+TEST_CASE("firmware link: a NaN, an infinity or a value beyond its limit rejects the whole frame") {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  auto decodes = [](const auto& message) {
+    const std::vector<uint8_t> wire = wire_of(message);
+    link::FrameReader reader;
+    bool got = false;
+    for (uint8_t b : wire) got = reader.push(b);
+    REQUIRE(got);  // the CRC is valid: only the values are wrong
+    auto out = message;
+    return link::decode(reader.frame(), out);
+  };
+  link::SensorFrame s;
+  s.time_s = 5.0f;
+  s.sensors.accel_B_m_s2 = {{0.1f, -0.2f, -9.81f}, 1, 1, 0};
+  s.sensors.range_m = {-1.0f, 1, 0, 0};  // the invalid-range convention is a value, not poison
+  s.has_truth = true;
+  s.truth = ramp_state(-1.0f);
+  REQUIRE(decodes(s));
+  for (float time_s : {nan, inf, -0.001f, link::limits::time_s * 1.01f}) {
+    link::SensorFrame bad = s;
+    bad.time_s = time_s;
+    CHECK(!decodes(bad));
+  }
+  auto rejected_with = [&](auto edit) {
+    link::SensorFrame bad = s;
+    edit(bad);
+    return !decodes(bad);
+  };
+  CHECK(rejected_with([&](link::SensorFrame& f) { f.sensors.accel_B_m_s2.value[2] = nan; }));
+  CHECK(rejected_with([&](link::SensorFrame& f) { f.sensors.gyro_B_rad_s.value[0] = -inf; }));
+  CHECK(rejected_with([&](link::SensorFrame& f) { f.sensors.mag_B_uT.value[1] = 1e30f; }));
+  CHECK(rejected_with([&](link::SensorFrame& f) { f.sensors.baro_alt_m.value = nan; }));
+  CHECK(rejected_with([&](link::SensorFrame& f) { f.sensors.range_m.value = 41.0f; }));
+  CHECK(rejected_with([&](link::SensorFrame& f) { f.sensors.flow_B_m_s.value[1] = inf; }));
+  // Not fresh, not valid: still no NaN (a held value is a number).
+  CHECK(rejected_with([&](link::SensorFrame& f) { f.sensors.mag_B_uT = {{nan, 0, 0}, 0, 0, 0}; }));
+  CHECK(rejected_with([&](link::SensorFrame& f) { f.truth.vel_I_m_s[0] = nan; }));
+  CHECK(rejected_with([&](link::SensorFrame& f) { f.truth.euler_rad[0] = 7.0f; }));  // not +-pi
+  CHECK(rejected_with([&](link::SensorFrame& f) { f.truth.omega_B_rad_s[2] = 400.0f; }));
+
+  // Board -> host: a plugin's outputs may be any finite number; the motors are bounded.
+  link::MotorFrame m;
+  m.estimate.pos_I_m[0] = 1e20f;  // a diverging filter, logged as the simulator logs it
+  REQUIRE(decodes(m));
+  link::MotorFrame bad = m;
+  bad.estimate.vel_I_m_s[1] = nan;
+  CHECK(!decodes(bad));
+  bad.fault = flight::Fault::non_finite;  // ...unless it is the NaN the fault reports
+  CHECK(decodes(bad));
+  bad.motor_thrust_N[2] = nan;  // but never in the motors, fault or not
+  CHECK(!decodes(bad));
+  bad = m;
+  bad.signal_count = 3;
+  bad.signals[2] = inf;
+  CHECK(!decodes(bad));
+  bad = m;
+  bad.pulse_us[0] = 40000;
+  CHECK(!decodes(bad));
+  link::Telemetry t;
+  t.time_s = nan;
+  CHECK(!decodes(t));
+  t.time_s = 1.0f;
+  t.signal_mask = 0b100;
+  t.signals[0] = nan;  // the only signal sent: number 2
+  CHECK(!decodes(t));
+  CHECK(!decodes(link::Ack{link::Type::motors, link::ack_status::accepted}));  // not a command
+  CHECK(!decodes(link::Ack{link::Type::start, 7}));
+  CHECK(decodes(link::Ack{link::Type::start, link::ack_status::accepted}));
 }

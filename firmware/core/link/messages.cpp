@@ -1,5 +1,7 @@
 #include "core/link/messages.hpp"
 
+#include <cmath>
+
 #include "core/link/crc16.hpp"
 #include "core/link/wire.hpp"
 
@@ -97,6 +99,42 @@ bool get(Reader& r, gnc_sensors& sensors) {
 
 bool in_range(uint8_t value, uint8_t count) { return value < count; }
 
+// |v| <= limit, false for NaN and Inf: the one test every received float passes.
+bool within(float v, float limit) { return std::fabs(v) <= limit; }
+bool within(const float* v, std::size_t count, float limit) {
+  for (std::size_t i = 0; i < count; ++i)
+    if (!within(v[i], limit)) return false;
+  return true;
+}
+bool within(const gnc_state& s) {
+  return within(s.pos_I_m, 3, limits::position_m) && within(s.euler_rad, 3, limits::angle_rad) &&
+         within(s.vel_I_m_s, 3, limits::velocity_m_s) &&
+         within(s.omega_B_rad_s, 3, limits::gyro_rad_s);
+}
+bool within(const gnc_sensors& s) {
+  return within(s.accel_B_m_s2.value, 3, limits::accel_m_s2) &&
+         within(s.gyro_B_rad_s.value, 3, limits::gyro_rad_s) &&
+         within(s.mag_B_uT.value, 3, limits::mag_uT) &&
+         within(s.baro_alt_m.value, limits::altitude_m) && within(s.range_m.value, limits::range_m) &&
+         within(s.flow_B_m_s.value, 2, limits::flow_m_s);
+}
+// A plugin's outputs (estimate, reference, command, debug signals): any finite value, logged as
+// the simulator logs it.
+bool finite(const float* v, std::size_t count) { return within(v, count, limits::plugin_output); }
+bool finite(const gnc_state& s) {
+  return finite(s.pos_I_m, 3) && finite(s.euler_rad, 3) && finite(s.vel_I_m_s, 3) &&
+         finite(s.omega_B_rad_s, 3);
+}
+bool finite(const gnc_command& c) {
+  return finite(&c.thrust_N, 1) && finite(c.moment_B_N_m, 3) && finite(c.motor_thrust_N, 4);
+}
+bool valid_time(float time_s) { return time_s >= 0.0f && time_s <= limits::time_s; }
+bool valid_pulses(const uint16_t (&pulse_us)[4]) {
+  for (uint16_t p : pulse_us)
+    if (p > limits::pulse_us) return false;
+  return true;
+}
+
 }  // namespace
 
 // ---- commands ---------------------------------------------------------------------------------
@@ -158,7 +196,7 @@ bool decode(const Frame& f, SensorFrame& m) {
     m.has_truth = truth == 1;
     m.truth = gnc_state{};
     if (m.has_truth) get(r, m.truth);
-    return true;
+    return valid_time(m.time_s) && within(m.sensors) && within(m.truth);
   });
 }
 
@@ -272,8 +310,15 @@ bool decode(const Frame& f, MotorFrame& m) {
     m.state = flight::FirmwareState(state);
     m.fault = flight::Fault(fault);
     m.saturated = saturated == 1;
-    return in_range(mode, 4) && in_range(state, flight::firmware_state_count) &&
-           in_range(fault, 3) && saturated <= 1 && command_mode <= GNC_COMMAND_MOTORS;
+    if (!(in_range(mode, 4) && in_range(state, flight::firmware_state_count) &&
+          in_range(fault, 3) && saturated <= 1 && command_mode <= GNC_COMMAND_MOTORS))
+      return false;
+    // A non_finite fault reports the NaN that stopped the flight: what the plugins produced may
+    // be anything then, but the motors and ESC outputs never are.
+    const bool reports_non_finite = m.fault == flight::Fault::non_finite;
+    return within(m.motor_thrust_N, 4, limits::thrust_N) && valid_pulses(m.pulse_us) &&
+           (reports_non_finite || (finite(m.estimate) && finite(m.reference) &&
+                                   finite(m.command) && finite(m.signals, m.signal_count)));
   });
 }
 
@@ -301,10 +346,13 @@ bool decode(const Frame& f, Telemetry& m) {
     r.f32s(m.wrench, 4);
     for (uint16_t& p : m.pulse_us) p = r.u16();
     m.signal_mask = r.u64();
-    for (unsigned bit = 0, k = 0; bit < max_signals; ++bit)
-      if (m.signal_mask >> bit & 1) m.signals[k++] = r.f32();
+    std::size_t signals = 0;
+    for (unsigned bit = 0; bit < max_signals; ++bit)
+      if (m.signal_mask >> bit & 1) m.signals[signals++] = r.f32();
     m.state = flight::FirmwareState(state);
-    return in_range(state, flight::firmware_state_count);
+    return in_range(state, flight::firmware_state_count) && valid_time(m.time_s) &&
+           finite(m.estimate) && finite(m.reference) && finite(m.wrench, 4) &&
+           valid_pulses(m.pulse_us) && finite(m.signals, signals);
   });
 }
 
@@ -333,9 +381,12 @@ std::size_t encode(const Ack& m, uint8_t* wire, std::size_t capacity) {
 }
 bool decode(const Frame& f, Ack& m) {
   return decode_frame(f, Type::ack, [&](Reader& r) {
-    m.command = Type(r.u8());
+    const uint8_t command = r.u8();
+    m.command = Type(command);
     m.status = r.u8();
-    return true;
+    // Only host -> board commands are acknowledged.
+    return command >= uint8_t(Type::start) && command <= uint8_t(Type::sensors) &&
+           m.status <= ack_status::not_now;
   });
 }
 

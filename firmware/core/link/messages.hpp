@@ -7,6 +7,11 @@
 // their IEEE-754 bits, so a value arrives exactly as it was sent. A frame with another version,
 // a bad CRC, an unknown type or a payload of the wrong length is dropped whole.
 //
+// Everything arriving is untrusted: a decoder also rejects, whole, a frame holding a NaN or Inf,
+// or a number beyond its quantity's limit below (a CRC guards against noise, not against a
+// sender that computes a NaN or a hostile one). The receiver then treats it as never sent: the
+// board counts a rejected sensor frame as a missed sample (app/firmware.hpp).
+//
 // Host -> board: start, stop (emergency: motors off at once, for good), select_controller (one
 // of the compiled-in controllers, before flight), configure_telemetry, sensors (one flight tick
 // of processor-in-the-loop: the board replies with one `motors` frame).
@@ -29,6 +34,27 @@ inline constexpr std::size_t max_payload = max_frame - 4;
 inline constexpr std::size_t max_wire = cobs_max_encoded(max_frame) + 1;  // + the delimiter
 inline constexpr std::size_t max_signals = 64;
 inline constexpr uint8_t no_plugin = 0xFF;
+
+// The largest magnitude each kind of measured number may have on the link. Each is about ten
+// times what the sensors' full scale or the vehicle can reach (thesis digest: LSM9DS1 IMU at
+// 16 g and 2000 deg/s, 16 gauss magnetometer, HC-SR04 to 4 m), so a real flight never meets one
+// and a wild value always does. What plugins compute (estimates, references, commands, debug
+// signals) is only required to be finite: the host logs it as the simulator would.
+namespace limits {
+inline constexpr float time_s = 86400.0f;       // since power-on: a day (a flight lasts < 1 h)
+inline constexpr float accel_m_s2 = 1600.0f;    // 10 x 16 g
+inline constexpr float gyro_rad_s = 350.0f;     // 10 x 2000 deg/s; also the truth's body rates
+inline constexpr float mag_uT = 16000.0f;       // 10 x 16 gauss
+inline constexpr float altitude_m = 100000.0f;  // barometric altitude: 10 x any ceiling
+inline constexpr float range_m = 40.0f;         // ultrasonic: 10 x 4 m (-1 = invalid)
+inline constexpr float flow_m_s = 1000.0f;      // optical-flow velocity
+inline constexpr float position_m = 1.0e6f;     // the truth: 1000 km from the origin
+inline constexpr float angle_rad = 4.0f;        // the truth's Euler angles, wrapped to +-pi
+inline constexpr float velocity_m_s = 1000.0f;  // 3 x the speed of sound
+inline constexpr float thrust_N = 10000.0f;     // the motors' thrust (a 0.6 kg quad: ~2 N each)
+inline constexpr float plugin_output = 3.4028235e38f;  // the largest float: finite is enough
+inline constexpr uint16_t pulse_us = 2500;      // ESC pulse (1000 stop .. 2000 full)
+}  // namespace limits
 
 enum class Type : uint8_t {
   start = 0x01,
@@ -159,7 +185,9 @@ std::size_t encode(const Text&, uint8_t* wire, std::size_t capacity);
 std::size_t encode(const Ack&, uint8_t* wire, std::size_t capacity);
 
 // Each decode accepts a frame of its type whose payload has exactly the right length and valid
-// field values (enums in range, counts within limits, strings that fit); else returns false.
+// field values (enums in range, counts within limits, strings that fit, every float finite and
+// within its `limits`, time_s in [0, limits::time_s]); else returns false. A motor frame that
+// reports a non_finite fault may carry the non-finite estimate, reference or command it reports.
 bool decode(const Frame&, Start&);
 bool decode(const Frame&, Stop&);
 bool decode(const Frame&, SelectController&);
