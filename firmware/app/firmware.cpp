@@ -111,7 +111,8 @@ void Firmware::handle(const link::Frame& frame) {
                              state == flight::FirmwareState::waiting_for_start;
   switch (frame.type) {
     case link::Type::sensors:
-      if (link::decode(frame, sensor_frame_)) fly(sensor_frame_);
+      if (link::decode(frame, sensor_frame_) && flyable(sensor_frame_)) fly(sensor_frame_, false);
+      else missed_sample();
       return;
     case link::Type::start: {
       link::Start m;
@@ -150,16 +151,55 @@ void Firmware::handle(const link::Frame& frame) {
   }
 }
 
-void Firmware::fly(const link::SensorFrame& frame) {
-  const flight::TickInput in{frame.tick, frame.time_s, &frame.sensors,
-                             frame.has_truth ? &frame.truth : nullptr};
+bool Firmware::flyable(const link::SensorFrame& frame) {
+  const float after_s = have_sample_ ? held_.time_s : 0.0f;
+  if (have_sample_ ? !(frame.time_s > after_s) : frame.time_s < 0.0f) return false;
+  if (frame.time_s - after_s > max_sample_gap_s) return false;
   // Calibration does not need the truth: the host may leave it out to save link time.
   if (image_.flight.feedback_truth && !frame.has_truth &&
       frame.time_s >= image_.flight.calibration_s) {
     on_message(this, link::no_plugin, GNC_LOG_ERROR,
                "this image flies on truth feedback: sensor frames must carry the truth");
-    return;
+    return false;
   }
+  return true;
+}
+
+void Firmware::missed_sample() {
+  const flight::FirmwareState state = machine_.state();
+  const bool before_flight = state == flight::FirmwareState::boot ||
+                             state == flight::FirmwareState::calibrating ||
+                             state == flight::FirmwareState::waiting_for_start;
+  const uint32_t tick = have_sample_ ? held_.tick + 1 : 0;
+  if (before_flight || (image_.flight.feedback_truth && !held_.has_truth)) {
+    // Nothing steps: the motors stay off and calibration waits for real samples.
+    flight::TickOutput& out = out_;
+    out.command = gnc_command{};
+    out.saturated = false;
+    for (float& m : out.motor_thrust_N) m = 0.0f;
+    const flight::EscOutput esc = flight::esc_output(image_.esc, out.motor_thrust_N, false);
+    hal_.write_motors(esc.pulse_us);
+    held_.tick = tick;
+    return send_motors(tick, {}, esc, 0, held_.time_s);
+  }
+  // Sample and hold, as the simulator's sensors between their updates, but stale.
+  held_.tick = tick;
+  held_.time_s += 1.0f / image_.flight.rate_hz;
+  gnc_sensors& s = held_.sensors;
+  s.accel_B_m_s2.fresh = s.accel_B_m_s2.valid = 0;
+  s.gyro_B_rad_s.fresh = s.gyro_B_rad_s.valid = 0;
+  s.mag_B_uT.fresh = s.mag_B_uT.valid = 0;
+  s.baro_alt_m.fresh = s.baro_alt_m.valid = 0;
+  s.range_m.fresh = s.range_m.valid = 0;
+  s.flow_B_m_s.fresh = s.flow_B_m_s.valid = 0;
+  fly(held_, true);
+}
+
+void Firmware::fly(const link::SensorFrame& frame, bool sample_missed) {
+  if (&frame != &held_) held_ = frame;
+  have_sample_ = true;
+  const flight::TickInput in{frame.tick, frame.time_s, &frame.sensors,
+                             frame.has_truth ? &frame.truth : nullptr, sample_missed};
   flight::TickOutput& out = out_;
   // The flight step's cost: the state machine and core, then the ESC outputs (not the link).
   const uint32_t started = hal_.instructions();
@@ -169,9 +209,14 @@ void Firmware::fly(const link::SensorFrame& frame) {
                                                    armed && result.fault == flight::Fault::none);
   hal_.write_motors(esc.pulse_us);
   const uint32_t cost = hal_.instructions() - started;
+  send_motors(frame.tick, result, esc, cost, frame.time_s);
+}
 
+void Firmware::send_motors(uint32_t tick, const flight::TickResult& result,
+                           const flight::EscOutput& esc, uint32_t cost, float time_s) {
+  const flight::TickOutput& out = out_;
   link::MotorFrame& m = motor_frame_;
-  m.tick = frame.tick;
+  m.tick = tick;
   m.mode = out.mode;
   m.state = machine_.state();
   m.fault = result.fault;
@@ -190,7 +235,7 @@ void Firmware::fly(const link::SensorFrame& frame) {
   m.signal_count = uint8_t(registry_.signal_count());
   for (uint32_t s = 0; s < registry_.signal_count(); ++s) m.signals[s] = registry_.signal_values()[s];
   send(m);
-  if (telemetry_every_ && ++ticks_ % telemetry_every_ == 0) send_telemetry(m, frame.time_s);
+  if (telemetry_every_ && ++ticks_ % telemetry_every_ == 0) send_telemetry(m, time_s);
 }
 
 void Firmware::send_telemetry(const link::MotorFrame& frame, float time_s) {

@@ -3,6 +3,14 @@
 // in lockstep by whoever sends them: the simulator for SITL and processor-in-the-loop); the
 // reply is the tick's motor frame. Commands (start, stop, select controller, telemetry) are
 // acknowledged. Lives in static memory; nothing is allocated after boot.
+//
+// A sensor frame the link rejects (core/link/messages.hpp: a NaN, a value out of range, a bad
+// length), whose time does not move forward by at most `max_sample_gap_s`, or that lacks the
+// truth a truth-feedback image needs, is a missed sample, never a command. Before flight
+// (boot, calibrating, waiting for start) it is answered with the motors off and changes
+// nothing: calibration counts only real samples, and nothing arms. In flight the tick runs one
+// nominal period after the last, on the last readings marked neither fresh nor valid; after
+// SupervisorConfig::max_missed_ticks of them in a row the supervisor shuts the motors down.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +24,10 @@
 #include "core/state_machine.hpp"
 
 namespace gnc::firmware {
+
+// The longest step between two sensor frames' times (and the latest first frame) accepted: a
+// frame further ahead would skip calibration or hand the plugins a huge dt.
+inline constexpr float max_sample_gap_s = 1.0f;
 
 class Firmware {
  public:
@@ -37,7 +49,11 @@ class Firmware {
  private:
   static void on_message(void* context, uint8_t plugin, gnc_log_level level, const char* text);
   void send_hello();
-  void fly(const link::SensorFrame& frame);
+  bool flyable(const link::SensorFrame& frame);
+  void missed_sample();
+  void fly(const link::SensorFrame& frame, bool sample_missed);
+  void send_motors(uint32_t tick, const flight::TickResult& result, const flight::EscOutput& esc,
+                   uint32_t cost, float time_s);
   void acknowledge(link::Type type, uint8_t status);
   void send_telemetry(const link::MotorFrame& frame, float time_s);
   template <class Message>
@@ -59,6 +75,8 @@ class Firmware {
   // tick (the reference after a shutdown) reads as it was, so both logs agree.
   flight::TickOutput out_;
   link::SensorFrame sensor_frame_;  // large messages live here, not on the stack
+  link::SensorFrame held_;          // the last flown sample: what a missed one holds
+  bool have_sample_ = false;        // a sensor frame was accepted since boot
   link::MotorFrame motor_frame_;
   link::Telemetry telemetry_;
   uint8_t wire_[link::max_wire];

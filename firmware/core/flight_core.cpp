@@ -78,7 +78,8 @@ TickResult FlightCore::fly(const TickInput& in, const gnc_sensors& sensors, Tick
   // The supervisor decides on what the controller sees, before this tick's command.
   if (config_.stop_at_s >= 0 && in.time_s >= config_.stop_at_s) mode_ = Mode::shutdown;
   const Mode before = mode_;
-  mode_ = supervisor_.next(mode_, feedback);
+  missed_ticks_ = in.sample_missed ? missed_ticks_ + 1 : 0;
+  mode_ = supervisor_.next(mode_, feedback, missed_ticks_);
   if (mode_ == Mode::recovery && before != Mode::recovery)
     hold_reference_ = Supervisor::hold_reference(feedback);
   out.mode = mode_;

@@ -44,6 +44,10 @@ struct TickInput {
   float time_s = 0;                  // since the core started (power-on)
   const gnc_sensors* sensors = nullptr;
   const gnc_state* truth = nullptr;  // required when feedback_truth
+  // No sensor sample arrived for this tick (a lost or rejected link frame): `sensors` holds the
+  // last readings marked neither fresh nor valid, `truth` the last truth. The supervisor counts
+  // these (SupervisorConfig::max_missed_ticks).
+  bool sample_missed = false;
 };
 
 struct TickOutput {
@@ -96,6 +100,7 @@ class FlightCore {
   Supervisor supervisor_;
   Mode mode_;
   uint32_t flight_tick_ = 0;
+  uint32_t missed_ticks_ = 0;  // consecutive ticks with sample_missed
   gnc_state estimate_{};       // persists across ticks: estimators refine the previous estimate
   gnc_state hold_reference_{};  // where recovery began
   const PluginSlot* previous_controller_ = nullptr;  // the slot that flew most recently

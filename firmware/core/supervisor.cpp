@@ -14,9 +14,10 @@ const char* mode_name(Mode mode) {
   return "?";
 }
 
-Mode Supervisor::next(Mode mode, const gnc_state& s) const {
-  if (mode == Mode::shutdown || mode == Mode::calibrating || !config_.linear_range_restriction)
-    return mode;
+Mode Supervisor::next(Mode mode, const gnc_state& s, uint32_t missed_ticks) const {
+  if (mode == Mode::shutdown || mode == Mode::calibrating) return mode;
+  if (missed_ticks >= config_.max_missed_ticks) return Mode::shutdown;
+  if (!config_.linear_range_restriction) return mode;
   const float tilt = std::fmax(std::fabs(s.euler_rad[0]), std::fabs(s.euler_rad[1]));
   if (tilt >= config_.shutdown_rad) return Mode::shutdown;
   if (mode == Mode::flying) return tilt >= config_.recovery_rad ? Mode::recovery : Mode::flying;

@@ -2,6 +2,7 @@
 // (hello, plugin and signal lists, one motor frame per sensor frame), commands and boot errors.
 #include <cstring>
 #include <doctest/doctest.h>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -218,4 +219,138 @@ TEST_CASE("firmware app: the motor pulses follow the image's ESC profile ([vehic
   CHECK(weak_N == thesis_N);
   // command = (grams + a) / b: halving b doubles motor 1's command above idle's 1000 us base.
   CHECK(weak_us - 1000.0f == doctest::Approx(2 * (thesis_us - 1000.0f)).epsilon(0.02));
+}
+
+// ---- poison on the link ----------------------------------------------------------------------
+
+namespace {
+
+const float poison_nan = std::numeric_limits<float>::quiet_NaN();
+
+link::SensorFrame with_time(uint32_t tick, float time_s) {
+  link::SensorFrame f = sensors_at(tick);
+  f.time_s = time_s;
+  return f;
+}
+
+link::SensorFrame with_nan_accel(uint32_t tick) {
+  link::SensorFrame f = sensors_at(tick);
+  f.sensors.accel_B_m_s2.value[0] = poison_nan;
+  return f;
+}
+
+bool motors_off(const link::MotorFrame& m) {
+  for (uint16_t p : m.pulse_us)
+    if (p != 1000) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("firmware app: a NaN-time sensor frame before flight gets the motors off and skips nothing") {
+  // The reproduction of issue 17: one CRC-valid frame with time_s = NaN flew an image at once
+  // (calibration skipped, motors spinning) and crashed one on truth feedback.
+  for (bool truth_feedback : {false, true}) {
+    CAPTURE(truth_feedback);
+    firmware::StaticImage image = image_with(plugins, 4, true);
+    image.flight.feedback_truth = truth_feedback;
+    FakeHal hal;
+    firmware::Firmware fw(hal, image);
+    REQUIRE(fw.boot());
+    deliver(fw, link::Start{});
+    deliver(fw, with_time(0, poison_nan));
+    std::vector<link::MotorFrame> motors = hal.sent<link::MotorFrame>();
+    REQUIRE(motors.size() == 1);  // answered, as a missed sample
+    CHECK(motors[0].tick == 0);
+    CHECK(motors[0].mode == flight::Mode::calibrating);
+    CHECK(motors_off(motors[0]));
+    for (float p : hal.motors) CHECK(p == 1000.0f);
+    CHECK(fw.state() == flight::FirmwareState::boot);  // nothing stepped
+    // The flight that follows is the one without the poisoned frame: five calibration ticks.
+    for (uint32_t tick = 0; tick < 7; ++tick) {
+      link::SensorFrame f = sensors_at(tick);
+      f.has_truth = truth_feedback;
+      deliver(fw, f);
+    }
+    motors = hal.sent<link::MotorFrame>();
+    REQUIRE(motors.size() == 8);
+    CHECK(motors[5].mode == flight::Mode::calibrating);  // tick 4, t = 0.04 s
+    CHECK(motors_off(motors[5]));
+    CHECK(motors[6].mode == flight::Mode::flying);  // tick 5, t = 0.05 s: calibrated
+    CHECK(!motors_off(motors[6]));
+  }
+}
+
+TEST_CASE("firmware app: a sensor frame whose time jumps ahead or goes back is a missed sample") {
+  const firmware::StaticImage image = image_with(plugins, 4, true);
+  FakeHal hal;
+  firmware::Firmware fw(hal, image);
+  REQUIRE(fw.boot());
+  deliver(fw, link::Start{});
+  deliver(fw, with_time(0, 1000.0f));  // a first frame 1000 s after power-on would end calibration
+  deliver(fw, sensors_at(0));
+  deliver(fw, sensors_at(1));
+  deliver(fw, with_time(2, 0.005f));  // before tick 1's 0.01 s
+  deliver(fw, with_time(2, 0.01f + firmware::max_sample_gap_s + 0.01f));
+  std::vector<link::MotorFrame> motors = hal.sent<link::MotorFrame>();
+  REQUIRE(motors.size() == 5);
+  for (const link::MotorFrame& m : motors) CHECK(motors_off(m));
+  CHECK(fw.state() == flight::FirmwareState::calibrating);
+  for (uint32_t tick = 2; tick < 6; ++tick) deliver(fw, sensors_at(tick));
+  motors = hal.sent<link::MotorFrame>();
+  CHECK(motors[7].mode == flight::Mode::calibrating);  // tick 4: only real samples count
+  CHECK(motors[8].mode == flight::Mode::flying);       // tick 5, t = 0.05 s
+}
+
+TEST_CASE("firmware app: a malformed command frame is no command") {
+  const firmware::StaticImage image = image_with(plugins, 4, true);
+  FakeHal hal;
+  firmware::Firmware fw(hal, image);
+  REQUIRE(fw.boot());
+  const uint8_t extra[1] = {1};
+  fw.handle(link::Frame{link::Type::start, extra, 1});  // a start with a payload: not a start
+  CHECK(hal.sent<link::Ack>().empty());
+  for (uint32_t tick = 0; tick < 8; ++tick) deliver(fw, sensors_at(tick));
+  CHECK(fw.state() == flight::FirmwareState::waiting_for_start);
+  for (const link::MotorFrame& m : hal.sent<link::MotorFrame>()) CHECK(motors_off(m));
+}
+
+TEST_CASE("firmware app: in flight a rejected frame flies on stale readings; 10 in a row shut down") {
+  const firmware::StaticImage image = image_with(plugins, 4, true);
+  FakeHal hal;
+  firmware::Firmware fw(hal, image);
+  REQUIRE(fw.boot());
+  deliver(fw, link::Start{});
+  for (uint32_t tick = 0; tick < 10; ++tick) deliver(fw, sensors_at(tick));
+  REQUIRE(fw.state() == flight::FirmwareState::flying);
+  const float flight_time_s = test_plugins::last_time_s;  // tick 9: 0.09 s - 0.05 s calibration
+
+  // Nine missed ticks: the flight goes on, one nominal period (1 / 100 Hz) apart.
+  const uint32_t max_missed = flight::SupervisorConfig{}.max_missed_ticks;
+  REQUIRE(max_missed == 10);
+  for (uint32_t k = 0; k + 1 < max_missed; ++k) deliver(fw, with_nan_accel(10 + k));
+  std::vector<link::MotorFrame> motors = hal.sent<link::MotorFrame>();
+  REQUIRE(motors.size() == 19);
+  for (uint32_t k = 10; k < 19; ++k) {
+    CHECK(motors[k].tick == k);
+    CHECK(motors[k].state == flight::FirmwareState::flying);
+    CHECK(!motors_off(motors[k]));
+  }
+  CHECK(test_plugins::last_time_s == doctest::Approx(flight_time_s + 9 * 0.01f).epsilon(1e-5));
+
+  // A good frame resets the count: nine more are still flown...
+  deliver(fw, sensors_at(19));
+  for (uint32_t k = 0; k + 1 < max_missed; ++k) deliver(fw, with_time(20 + k, poison_nan));
+  CHECK(fw.state() == flight::FirmwareState::flying);
+  // ...and the tenth in a row shuts the motors down, for good.
+  deliver(fw, with_nan_accel(29));
+  motors = hal.sent<link::MotorFrame>();
+  REQUIRE(motors.size() == 30);
+  CHECK(motors[29].mode == flight::Mode::shutdown);
+  CHECK(motors[29].state == flight::FirmwareState::shutdown);
+  CHECK(motors_off(motors[29]));
+  for (float p : hal.motors) CHECK(p == 1000.0f);
+  deliver(fw, sensors_at(30));
+  CHECK(hal.sent<link::MotorFrame>().back().state == flight::FirmwareState::shutdown);
+  CHECK(motors_off(hal.sent<link::MotorFrame>().back()));
 }
