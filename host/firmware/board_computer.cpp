@@ -32,6 +32,28 @@ namespace {
 constexpr auto boot_timeout = 60s;
 constexpr auto tick_timeout = 30s;
 
+// A board may send a message on every tick (a plugin warning at each step, 119 a second): the
+// host keeps the first `kept_messages` of each plugin, and of the board's own notes, and counts
+// the rest, so a flood costs memory and output in proportion to this, not to the flight.
+constexpr std::size_t kept_messages = 20;
+
+struct Messages {
+  std::vector<std::string> kept;
+  uint64_t dropped = 0;
+  void add(const char* text) {
+    if (kept.size() < kept_messages) kept.emplace_back(text);
+    else ++dropped;
+  }
+  // The kept messages, then one line counting the others.
+  std::vector<std::string> lines() const {
+    std::vector<std::string> out = kept;
+    if (dropped)
+      out.push_back(fmt::format("{} more messages not shown (only the first {} are kept)", dropped,
+                                kept_messages));
+    return out;
+  }
+};
+
 class LinkComputer final : public BoardComputer {
  public:
   LinkComputer(const scenario::Scenario& sc, const BuiltImage& image, const fs::path& logs)
@@ -43,6 +65,7 @@ class LinkComputer final : public BoardComputer {
       slots_.push_back({p ? p->descriptor : c->plugin->descriptor, nullptr, 0, false});
     }
     messages_.resize(slots_.size());
+    last_message_.resize(slots_.size());
     std::error_code ec;
     fs::create_directories(logs, ec);
     const fs::path log = logs / "board.log";
@@ -69,6 +92,11 @@ class LinkComputer final : public BoardComputer {
     // link spends most of its time on bytes from the host.
     frame.has_truth = feedback_truth_ && in.time_s >= calibration_s_;
     if (frame.has_truth) frame.truth = *in.truth;
+    if (!link_accepts(frame))
+      throw Error(fmt::format("t = {:.4f} s: the simulated sensor readings or truth hold a NaN or a "
+                              "value beyond what the link carries (firmware/core/link/"
+                              "messages.hpp limits); the board would take the tick as a missed "
+                              "sample, so the run was stopped", in.time_s));
     send(frame);
     const link::MotorFrame& m = wait_for_motors(in.tick);
     out.mode = m.mode;
@@ -97,14 +125,14 @@ class LinkComputer final : public BoardComputer {
     if (fault.fault == flight::Fault::non_finite)
       return fmt::format("{} produced NaN or Inf on the board; the run was stopped", who);
     return fmt::format("{} failed on the board: {}", who,
-                       messages_[i].empty() ? "it gave no reason" : messages_[i].back());
+                       last_message_[i].empty() ? "it gave no reason" : last_message_[i]);
   }
 
   std::vector<std::string> warnings() const override {
     std::vector<std::string> out;
     const std::vector<const scenario::PluginChoice*> c = choices();
     for (std::size_t i = 0; i < messages_.size(); ++i)
-      for (const std::string& m : messages_[i])
+      for (const std::string& m : messages_[i].lines())
         out.push_back(fmt::format("{} '{}': {}", c[i]->slot, c[i]->plugin->descriptor->id, m));
     return out;
   }
@@ -121,6 +149,17 @@ class LinkComputer final : public BoardComputer {
     c.push_back(&scenario_.controller);
     if (scenario_.recovery_controller) c.push_back(&*scenario_.recovery_controller);
     return c;
+  }
+
+  // What the board's decoder will say of `frame`.
+  static bool link_accepts(const link::SensorFrame& frame) {
+    uint8_t wire[link::max_wire];
+    const std::size_t size = link::encode(frame, wire, sizeof wire);
+    link::FrameReader reader;
+    bool got = false;
+    for (std::size_t i = 0; i < size; ++i) got = reader.push(wire[i]);
+    link::SensorFrame decoded;
+    return got && link::decode(reader.frame(), decoded);
   }
 
   template <class Message>
@@ -163,9 +202,15 @@ class LinkComputer final : public BoardComputer {
   }
 
   void on_text(const link::Text& text) {
-    if (text.level == GNC_LOG_INFO && text.plugin == link::no_plugin) notes_.emplace_back(text.text);
+    if (text.level == GNC_LOG_INFO && text.plugin == link::no_plugin) {
+      if (notes_.size() < kept_messages) notes_.emplace_back(text.text);
+      else if (notes_.size() == kept_messages) notes_.emplace_back("(further notes not shown)");
+    }
     if (text.level < GNC_LOG_WARNING) return;
-    if (text.plugin < messages_.size()) messages_[text.plugin].emplace_back(text.text);
+    if (text.plugin < messages_.size()) {
+      messages_[text.plugin].add(text.text);
+      last_message_[text.plugin] = text.text;  // a failure's reason is its plugin's last word
+    }
     if (text.level == GNC_LOG_ERROR && !booted_) boot_error_ = text.text;
   }
 
@@ -208,7 +253,12 @@ class LinkComputer final : public BoardComputer {
   const link::MotorFrame& wait_for_motors(uint32_t tick) {
     for (;;) {
       const link::Frame& f = next_frame(tick_timeout, "motor frame");
-      if (link::decode(f, motors_) && motors_.tick == tick) return motors_;
+      if (f.type != link::Type::motors) continue;
+      if (!link::decode(f, motors_))
+        throw Error(fmt::format("the board's motor frame for tick {} was rejected: a NaN, an "
+                                "infinity or a value beyond the link's limits "
+                                "(firmware/core/link/messages.hpp); the run was stopped", tick));
+      if (motors_.tick == tick) return motors_;
     }
   }
 
@@ -217,7 +267,8 @@ class LinkComputer final : public BoardComputer {
   float calibration_s_;
   std::unique_ptr<ChildProcess> process_;
   std::vector<flight::PluginSlot> slots_;  // stand-ins naming each plugin in fault reports
-  std::vector<std::vector<std::string>> messages_;  // each plugin's warnings and errors
+  std::vector<Messages> messages_;  // each plugin's warnings and errors
+  std::vector<std::string> last_message_;
   run::SignalTable signals_;
   uint32_t estimated_fields_ = 0;
   bool booted_ = false;

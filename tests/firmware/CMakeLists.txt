@@ -6,11 +6,15 @@
 
 gnc_add_test(test_firmware
   SOURCES link_test.cpp esc_test.cpp state_machine_test.cpp app_test.cpp generator_test.cpp
-          test_plugins.cpp
+          board_computer_test.cpp test_plugins.cpp
   LIBS gnclab_firmware_app gnclab_firmware_host gnclab_sim)
-add_dependencies(test_firmware gnc_guidance gnc_controllers gnc_estimators gnc_lqr)
+# A board that floods or poisons the link, started by the host in place of an image.
+add_executable(fake_board fake_board.cpp)
+target_link_libraries(fake_board PRIVATE gnclab_flight_core)
+add_dependencies(test_firmware gnc_guidance gnc_controllers gnc_estimators gnc_lqr fake_board)
 target_compile_definitions(test_firmware PRIVATE
-  GNCLAB_BUILTIN_PLUGIN_DIR="${GNCLAB_BUILTIN_PLUGIN_DIR}" GNCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  GNCLAB_BUILTIN_PLUGIN_DIR="${GNCLAB_BUILTIN_PLUGIN_DIR}" GNCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GNCLAB_FAKE_BOARD="$<TARGET_FILE:fake_board>")
 
 # ---- images the in-the-loop tests fly, built with the project ---------------------------------
 # Each is `gnclab firmware build` into the folder the flying command uses, so a test only finds
@@ -96,24 +100,43 @@ gnc_firmware_test(help $<TARGET_FILE:gnclab> firmware --help)
 set_tests_properties(firmware.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab firmware build")
 
 # ---- fuzzing -----------------------------------------------------------------------------------
-# The link decoder under libFuzzer (clang, with address and undefined-behaviour sanitizers),
-# 20 s in the test; longer on demand: build-*/tests/firmware/fuzz_link -max_total_time=3600
+# Under libFuzzer (clang, with address and undefined-behaviour sanitizers): the link decoder
+# alone, and the firmware application behind it (fuzz_app.cpp: every frame decoded and flown,
+# its invariants checked). Each test runs a fixed number of inputs from a fixed seed, the app's
+# from its committed corpus, so a CI run is the same every time; longer on demand, e.g.
+#   build/tests/firmware/fuzz_app -max_total_time=3600 NEW_FOLDER tests/firmware/fuzz_app_corpus
 find_program(GNCLAB_CLANGXX NAMES clang++-14 clang++)
-set(fuzz_sources "${PROJECT_SOURCE_DIR}/firmware/core/link/cobs.cpp"
-  "${PROJECT_SOURCE_DIR}/firmware/core/link/messages.cpp" "${here}/fuzz_link.cpp")
-set(fuzzer "${CMAKE_CURRENT_BINARY_DIR}/fuzz_link")
+set(link_sources "${PROJECT_SOURCE_DIR}/firmware/core/link/cobs.cpp"
+  "${PROJECT_SOURCE_DIR}/firmware/core/link/messages.cpp")
+file(GLOB core_sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/firmware/core/*.cpp")
+set(app_sources ${link_sources} ${core_sources} "${PROJECT_SOURCE_DIR}/firmware/app/firmware.cpp"
+  "${PROJECT_SOURCE_DIR}/firmware/app/registry.cpp" "${here}/test_plugins.cpp")
+set(fuzz_flags -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+  -Wall -Wextra -Werror "-I${PROJECT_SOURCE_DIR}/firmware" "-I${PROJECT_SOURCE_DIR}/plugin_api/include")
+set(link_fuzzer "${CMAKE_CURRENT_BINARY_DIR}/fuzz_link")
+set(app_fuzzer "${CMAKE_CURRENT_BINARY_DIR}/fuzz_app")
 if(GNCLAB_CLANGXX)
-  add_custom_command(OUTPUT "${fuzzer}"
-    COMMAND "${GNCLAB_CLANGXX}" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined
-            -fno-sanitize-recover=undefined -Wall -Wextra -Werror
-            "-I${PROJECT_SOURCE_DIR}/firmware" "-I${PROJECT_SOURCE_DIR}/plugin_api/include"
-            ${fuzz_sources} -o "${fuzzer}"
-    DEPENDS ${fuzz_sources} ${firmware_inputs}
+  get_target_property(eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  add_custom_command(OUTPUT "${link_fuzzer}"
+    COMMAND "${GNCLAB_CLANGXX}" ${fuzz_flags} ${link_sources} "${here}/fuzz_link.cpp"
+            -o "${link_fuzzer}"
+    DEPENDS ${link_sources} "${here}/fuzz_link.cpp" ${firmware_inputs}
     COMMENT "libFuzzer target for the link decoder" VERBATIM)
-  add_custom_target(firmware_link_fuzzer ALL DEPENDS "${fuzzer}")
-  gnc_firmware_test(link_decoder_survives_fuzzing "${fuzzer}" -max_total_time=20 -seed=1
+  add_custom_command(OUTPUT "${app_fuzzer}"
+    COMMAND "${GNCLAB_CLANGXX}" ${fuzz_flags} "-isystem${eigen_includes}" "-I${here}"
+            ${app_sources} "${here}/fuzz_app.cpp" -o "${app_fuzzer}"
+    DEPENDS ${app_sources} "${here}/fuzz_app.cpp" "${here}/test_plugins.hpp" ${firmware_inputs}
+    COMMENT "libFuzzer target for the firmware application" VERBATIM)
+  add_custom_target(firmware_link_fuzzer ALL DEPENDS "${link_fuzzer}" "${app_fuzzer}")
+  gnc_firmware_test(link_decoder_survives_fuzzing "${link_fuzzer}" -runs=200000 -seed=1
     -print_final_stats=1)
+  # libFuzzer writes what it finds into its first corpus folder: a scratch copy, not the source.
+  gnc_firmware_test(app_survives_fuzzed_link sh -c
+    "rm -rf \"$1\" && cp -r \"$2\" \"$1\" && exec \"$0\" -runs=3000 -seed=1 -max_len=4096 -print_final_stats=1 \"$1\""
+    "${app_fuzzer}" "${CMAKE_CURRENT_BINARY_DIR}/fuzz_app_corpus" "${here}/fuzz_app_corpus")
 else()
-  gnc_firmware_test(link_decoder_survives_fuzzing sh -c
-    "echo 'clang++ not found: the link fuzzer needs clang and libclang-rt-14-dev (third_party/setup.sh installs them)'; exit 1")
+  foreach(fuzz_test link_decoder_survives_fuzzing app_survives_fuzzed_link)
+    gnc_firmware_test(${fuzz_test} sh -c
+      "echo 'clang++ not found: the link fuzzers need clang and libclang-rt-14-dev (third_party/setup.sh installs them)'; exit 1")
+  endforeach()
 endif()
