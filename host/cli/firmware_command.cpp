@@ -64,7 +64,10 @@ FirmwareArgs parse(const Args& args) {
       const std::string& text = value(i);
       char* end = nullptr;
       const double d = std::strtod(text.c_str(), &end);
-      if (*end || !(d > 0)) throw UsageError{fmt::format("--duration needs seconds > 0, got '{}'", text)};
+      // At most an hour, the scenarios' own bound on duration_s (scenarios/README.md): inf, nan
+      // and 1e308 would fly until the disk fills.
+      if (*end || !(d > 0 && d <= 3600))
+        throw UsageError{fmt::format("--duration needs seconds in (0, 3600], got '{}'", text)};
       a.duration_s = d;
     } else if (arg.starts_with("-")) {
       throw UsageError{fmt::format("unknown option '{}'", arg)};

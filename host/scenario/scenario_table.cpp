@@ -16,6 +16,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Physical maxima (scenarios/README.md, "Bounds"): beyond what a vehicle of this class or its
+// sensors do, and small enough that every run ends with a log of finite size (gnclab check
+// prints a run's work and log size).
+// An hour: longer than any battery of this class lasts; the flight core's float time still
+// resolves 0.24 ms there, 3 % of the 8.4 ms flight period.
+constexpr double max_duration_s = 3600;
+constexpr double max_physics_rate_hz = 100000;      // a 10 us RK4 step, 100 x the default
+constexpr double max_flight_rate_hz = 10000;        // above the fastest autopilot rate loops (8 kHz)
+constexpr double max_sensor_rate_hz = 100000;       // above the fastest MEMS IMU output (32 kHz)
+constexpr double max_motor_noise_rate_hz = 100000;  // as the physics: each draw ends a step
+constexpr double max_calibration_s = 600;           // ten minutes at rest
+constexpr Range up_to(double max) { return Range{0, max, true}; }
+
 Simulation read_simulation(const Section& section) {
   section.check_keys({"duration_s", "seed", "dynamics", "physics_rate_hz", "ground", "feedback",
                       "noise", "crash_speed_m_s"},
@@ -23,12 +36,12 @@ Simulation read_simulation(const Section& section) {
   Simulation simulation;
   if (!section.find("duration_s"))
     section.missing("duration_s", "give the length of the run in seconds, e.g. duration_s = 60.0");
-  simulation.duration_s = *section.number("duration_s", positive);
+  simulation.duration_s = *section.number("duration_s", up_to(max_duration_s));
   simulation.seed = static_cast<uint64_t>(section.integer("seed", non_negative).value_or(0));
   if (auto dynamics = section.choice("dynamics", {"linear", "nonlinear"}))
     simulation.dynamics = *dynamics == "linear" ? sim::Model::linear : sim::Model::nonlinear;
-  simulation.physics_rate_hz =
-      section.number("physics_rate_hz", positive).value_or(simulation.physics_rate_hz);
+  simulation.physics_rate_hz = section.number("physics_rate_hz", up_to(max_physics_rate_hz))
+                                   .value_or(simulation.physics_rate_hz);
   simulation.ground = section.boolean("ground").value_or(simulation.ground);
   if (auto feedback = section.choice("feedback", {"truth", "estimate"}))
     simulation.feedback = *feedback == "estimate" ? Feedback::estimate : Feedback::truth;
@@ -63,7 +76,8 @@ void read_actuators(const Section& section, Actuators& actuators) {
   if (auto noise = section.choice("motor_noise", {"ideal", "noisy"}))
     actuators.motor_noise.ideal = *noise == "ideal";
   if (auto v = section.number("motor_noise_std_N", non_negative)) actuators.motor_noise.thrust_std_N = *v;
-  if (auto v = section.number("motor_noise_rate_hz", positive)) actuators.motor_noise.rate_hz = *v;
+  if (auto v = section.number("motor_noise_rate_hz", up_to(max_motor_noise_rate_hz)))
+    actuators.motor_noise.rate_hz = *v;
 }
 
 // Reads an optional number into `target`.
@@ -121,7 +135,8 @@ void read_sensors(const Section& section, SensorRates& rates, sim::SensorModels&
     std::vector<std::string> allowed = sensor.keys;
     allowed.insert(allowed.end(), {"rate_hz", "noise"});
     s->check_keys(allowed, "unknown key");
-    rates.*sensor.rate_hz = s->number("rate_hz", positive).value_or(rates.*sensor.rate_hz);
+    rates.*sensor.rate_hz =
+        s->number("rate_hz", up_to(max_sensor_rate_hz)).value_or(rates.*sensor.rate_hz);
     if (auto noise = s->choice("noise", {"ideal", "noisy"}))
       for (bool* ideal : sensor.ideal) *ideal = *noise == "ideal";
     const std::string name = sensor.name;
@@ -213,9 +228,9 @@ Supervisor read_supervisor(const Section& section) {
 FlightComputer read_flight_computer(const Section& section, double duration_s) {
   section.check_keys({"rate_hz", "calibration_s", "stop_at_s", "supervisor"}, "unknown key");
   FlightComputer flight;
-  flight.rate_hz = section.number("rate_hz", positive).value_or(flight.rate_hz);
+  flight.rate_hz = section.number("rate_hz", up_to(max_flight_rate_hz)).value_or(flight.rate_hz);
   flight.calibration_s =
-      section.number("calibration_s", non_negative).value_or(flight.calibration_s);
+      section.number("calibration_s", Range{0, max_calibration_s}).value_or(flight.calibration_s);
   if (const toml::node* node = section.find("stop_at_s"))
     flight.stop_at_s = section.reader().as_number(*node, section.key_path("stop_at_s"),
                                                   Range{0, duration_s, false});

@@ -91,3 +91,20 @@ add_test(NAME cli.run_table_events COMMAND $<TARGET_FILE:gnclab> run scenarios/f
          --no-log -o "${CMAKE_CURRENT_BINARY_DIR}/run_table_events" WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
 set_tests_properties(cli.run_table_events PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH="
   PASS_REGULAR_EXPRESSION "x_settling_time +never\n.*recovery_entered +16\\.[0-9]+ s\n.*shutdown +16\\.[0-9]+ s\n")
+# Durations and rates have a physical maximum (scenarios/README.md, Bounds): beyond it a run
+# would never end or fill the disk.
+cli_error(huge_duration 1 "huge_duration\\.toml:5:14: simulation\\.duration_s: expected a number in \\(0, 3600\\], got 1e\\+308"
+          COMMAND check ${t}/huge_duration.toml)
+cli_error(huge_physics_rate 1 "huge_physics_rate\\.toml:6:19: simulation\\.physics_rate_hz: expected a number in \\(0, 100000\\]"
+          COMMAND check ${t}/huge_physics_rate.toml)
+cli_error(huge_flight_rate 1 "huge_flight_rate\\.toml:8:11: flight_computer\\.rate_hz: expected a number in \\(0, 10000\\]"
+          COMMAND check ${t}/huge_flight_rate.toml)
+cli_error(huge_sensor_rate 1 "huge_sensor_rate\\.toml:8:11: sensors\\.barometer\\.rate_hz: expected a number in \\(0, 100000\\]"
+          COMMAND check ${t}/huge_sensor_rate.toml)
+cli_error(huge_motor_noise_rate 1 "huge_motor_noise_rate\\.toml:9:23: actuators\\.motor_noise_rate_hz: expected a number in \\(0, 100000\\]"
+          COMMAND check ${t}/huge_motor_noise_rate.toml)
+cli_error(firmware_sitl_infinite_duration 2 "--duration needs seconds in \\(0, 3600\\], got 'inf'"
+          COMMAND firmware sitl scenarios/demo/hover_waypoints.toml --duration inf)
+# A last line without its newline is a reading like the others, not a truncated log row.
+cli_error(bench_garbage_last_line 1 "bench_garbage_last_line\\.csv:4: thrust_g 'garbage' is not a number"
+          COMMAND bench fit ${t}/bench_garbage_last_line.csv)
