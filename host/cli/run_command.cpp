@@ -12,6 +12,7 @@
 #include "compare/monte_carlo.hpp"
 #include "compare/plan.hpp"
 #include "run/flight_computer.hpp"
+#include "run/run_estimate.hpp"
 #include "run/simulation.hpp"
 #include "lib/lqr/parameters.hpp"
 #include "scenario/scenario.hpp"
@@ -270,6 +271,7 @@ int check_command(const Args& args) {
                sc.simulation.duration_s,
                sc.simulation.dynamics == sim::Model::linear ? "linear" : "nonlinear",
                sc.guidance.plugin->descriptor->id, chain, sc.controller.plugin->descriptor->id);
+    fmt::print("  a run: {}\n", run::describe(run::estimate_run(sc, computer->signals())));
     if (design) {
       const gnc_vehicle vehicle = sim::to_abi(sc.known_vehicle(), sc.flight.rate_hz);
       print_lqr_design(sc.controller, vehicle);

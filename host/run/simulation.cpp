@@ -44,6 +44,8 @@ gnc_state to_abi_state(const sim::State& x) {
   return s;
 }
 
+}  // namespace
+
 std::vector<Column> log_columns(const SignalTable& signals) {
   using enum Number;
   std::vector<Column> c = {{"t_s", float64}, {"tick", integer}};
@@ -72,6 +74,8 @@ std::vector<Column> log_columns(const SignalTable& signals) {
                  float32});
   return c;
 }
+
+namespace {
 
 // Bit for bit, not ==: the same inputs give the same wrench, while == would pass -0 for +0.
 bool same_bits(const std::array<double, 4>& a, const std::array<double, 4>& b) {

@@ -29,6 +29,11 @@ struct RunResult {
 RunResult simulate(const scenario::Scenario& scenario, LogSink* log);
 
 class FlightComputer;
+struct SignalTable;
+// The log's columns, in order: time, tick, truth, estimate, reference, error, command, motors,
+// sensors, flags, then each plugin debug signal in `signals`.
+std::vector<Column> log_columns(const SignalTable& signals);
+
 // The same with another flight computer (a firmware board in the loop) in place of the host's.
 RunResult simulate(const scenario::Scenario& scenario, LogSink* log, FlightComputer& computer);
 

@@ -23,6 +23,7 @@ add_custom_target(test_fixtures DEPENDS fixture_wrong_abi fixture_not_a_plugin d
   duplicate_two faulty fixture_unresolved)
 
 gnc_add_test(test_host SOURCES registry_test.cpp simulation_test.cpp csv_log_test.cpp
+  run_estimate_test.cpp
   LIBS gnclab_run gnclab_scenario gnclab_plugin_host)
 add_dependencies(test_host test_fixtures gnc_guidance gnc_controllers gnc_estimators)
 target_compile_definitions(test_host PRIVATE
