@@ -7,10 +7,10 @@
 #include <fmt/format.h>
 #include <fstream>
 
+#include "bench/measurements.hpp"
 #include "bench/thrust_fit.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
-#include "report/csv_reader.hpp"
 
 namespace gnc::cli {
 
@@ -28,35 +28,6 @@ motor's thrust at PCT %, above which no request goes. `gnclab firmware build` ba
 )";
 
 namespace {
-
-// The readings, through the project's CSV reader (file:line errors for a malformed row).
-std::vector<bench::Sample> read_measurements(const fs::path& file) {
-  report::CsvReader csv(file);
-  const std::vector<std::string>& header = csv.columns();
-  std::size_t columns[3];
-  const char* const wanted[3] = {"motor", "command_pct", "thrust_g"};
-  for (int k = 0; k < 3; ++k) {
-    const auto it = std::find(header.begin(), header.end(), wanted[k]);
-    if (it == header.end())
-      throw Error(fmt::format("{}:1: no '{}' column in the header; give the columns motor, "
-                              "command_pct, thrust_g",
-                              file.string(), wanted[k]));
-    columns[k] = std::size_t(it - header.begin());
-  }
-  std::vector<bench::Sample> samples;
-  std::vector<double> row;
-  while (csv.next(row)) {
-    const std::string where = fmt::format("{}:{}", file.string(), csv.line_number());
-    const double motor = row[columns[0]], pct = row[columns[1]], grams = row[columns[2]];
-    if (motor != 1 && motor != 2 && motor != 3 && motor != 4)
-      throw Error(fmt::format("{}: motor {} is not 1, 2, 3 or 4", where, motor));
-    if (!(pct >= 0 && pct <= 100))
-      throw Error(fmt::format("{}: command_pct {} is outside 0-100", where, pct));
-    if (!std::isfinite(grams)) throw Error(fmt::format("{}: thrust_g {} is not a number", where, grams));
-    samples.push_back({int(motor), pct / 100, grams});
-  }
-  return samples;
-}
 
 double percent_option(const Args& args, std::size_t& i, double low, double high) {
   if (i + 1 >= args.size()) throw UsageError{fmt::format("{} needs a percentage", args[i])};
@@ -94,7 +65,7 @@ int bench_command(const Args& args) {
   if (measurements.empty()) throw UsageError{"missing MEASUREMENTS.csv"};
   bench::ThrustFit fit;
   try {
-    fit = bench::fit_thrust_profiles(read_measurements(measurements), linear_top, idle);
+    fit = bench::fit_thrust_profiles(bench::read_measurements(measurements), linear_top, idle);
   } catch (const Error& e) {
     if (std::string_view(e.what()).starts_with("motor "))
       throw Error(fmt::format("{}: {}", measurements.string(), e.what()));
