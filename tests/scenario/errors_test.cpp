@@ -111,13 +111,13 @@ preset = "thesis-quad"
 [simulation]
 duration_s = -1
 )"),
-                "4:14: simulation.duration_s: expected a number > 0, got -1");
+                "4:14: simulation.duration_s: expected a number in (0, 3600], got -1");
   check_message(load_error(R"([vehicle]
 preset = "thesis-quad"
 [simulation]
 duration_s = 0.0
 )"),
-                "4:14: simulation.duration_s: expected a number > 0, got 0.0");
+                "4:14: simulation.duration_s: expected a number in (0, 3600], got 0.0");
 }
 
 TEST_CASE("scenario: a rate that is not > 0 is an error at the value") {
@@ -128,7 +128,7 @@ duration_s = 10.0
 [sensors.barometer]
 rate_hz = 0.0
 )"),
-                "6:11: sensors.barometer.rate_hz: expected a number > 0, got 0.0");
+                "6:11: sensors.barometer.rate_hz: expected a number in (0, 100000], got 0.0");
   check_message(load_error(R"([vehicle]
 preset = "thesis-quad"
 [simulation]
@@ -136,7 +136,7 @@ duration_s = 10.0
 [flight_computer]
 rate_hz = -119
 )"),
-                "6:11: flight_computer.rate_hz: expected a number > 0, got -119");
+                "6:11: flight_computer.rate_hz: expected a number in (0, 10000], got -119");
 }
 
 TEST_CASE("scenario: feedback must be truth or estimate") {
