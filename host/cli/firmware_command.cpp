@@ -29,8 +29,6 @@ out/<scenario>-sitl or out/<scenario>-pil.
 Exit codes: 0 success, 1 bad input, a failed build or an image over its budget, 2 bad command
 line, 3 the flight ended early.)";
 
-// The longest flight in the loop (a day: the boards' clocks and logs are sized for flights).
-constexpr double max_duration_s = 86400;
 
 namespace {
 
@@ -121,7 +119,7 @@ Action add_firmware_command(CLI::App& gnclab) {
     add_common(fly);
     fly->add_option("--duration", a->duration_s, "fly only the first S seconds")
         ->type_name("S")
-        ->check(seconds_up_to(max_duration_s));
+        ->check(seconds_up_to(scenario::max_duration_s));  // a scenario's own bound
     fly->footer(fly_footer);
   }
   return [a, cmd, board] {

@@ -13,6 +13,7 @@
 #include "compare/monte_carlo.hpp"
 #include "compare/plan.hpp"
 #include "run/flight_computer.hpp"
+#include "run/run_estimate.hpp"
 #include "run/simulation.hpp"
 #include "lib/lqr/parameters.hpp"
 #include "scenario/scenario.hpp"
@@ -220,6 +221,7 @@ int check(const fs::path& scenario_file, bool design) {
                sc.simulation.duration_s,
                sc.simulation.dynamics == sim::Model::linear ? "linear" : "nonlinear",
                sc.guidance.plugin->descriptor->id, chain, sc.controller.plugin->descriptor->id);
+    fmt::print("  a run: {}\n", run::describe(run::estimate_run(sc, computer->signals())));
     if (design) {
       const gnc_vehicle vehicle = sim::to_abi(sc.known_vehicle(), sc.flight.rate_hz);
       print_lqr_design(sc.controller, vehicle);

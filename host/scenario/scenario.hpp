@@ -21,6 +21,11 @@
 
 namespace gnc::scenario {
 
+// The longest run (scenarios/README.md, "Bounds"): an hour, longer than any battery of this
+// class lasts; the flight core's float time still resolves 0.24 ms there, 3 % of the 8.4 ms
+// flight period. Also the bound of `gnclab firmware sitl|pil --duration`.
+constexpr double max_duration_s = 3600;
+
 // Where something was written in a scenario file.
 struct Source {
   std::string file;

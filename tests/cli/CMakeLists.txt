@@ -92,7 +92,7 @@ cli_error(usage_negative_seed 2 "^gnclab run: --seed: expected a whole number >=
 cli_error(usage_seeds_and_seed_list 2 "^gnclab compare: --seeds excludes --seed-list" COMMAND compare scenarios/demo/hover_waypoints.toml --seeds 2 --seed-list 1,2)
 cli_error(usage_seeds_over_the_maximum 2 "^gnclab compare: --seeds: Value 1000000000 not in range 1 to 1000000" COMMAND compare scenarios/demo/hover_waypoints.toml --seeds 1000000000)
 cli_error(usage_timeout_overflow 2 "^gnclab compare: --timeout: expected seconds > 0 and at most 1e\\+06, got '1e10'" COMMAND compare scenarios/demo/hover_waypoints.toml --timeout 1e10)
-cli_error(usage_duration_infinite 2 "^gnclab firmware sitl: --duration: expected seconds > 0 and at most 86400, got 'inf'" COMMAND firmware sitl scenarios/demo/hover_waypoints.toml --duration inf)
+cli_error(usage_duration_infinite 2 "^gnclab firmware sitl: --duration: expected seconds > 0 and at most 3600, got 'inf'" COMMAND firmware sitl scenarios/demo/hover_waypoints.toml --duration inf)
 
 # --help for every command, generated from the same definitions as the parser.
 foreach(cmd run check plugins compare report "bench fit")
@@ -141,3 +141,18 @@ add_test(NAME cli.outputs_read_by_pandas_and_numpy
     $<TARGET_FILE:gnclab> "${CMAKE_CURRENT_BINARY_DIR}/out/pandas")
 set_tests_properties(cli.outputs_read_by_pandas_and_numpy PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
   ENVIRONMENT "GNC_PLUGIN_PATH=")
+# Durations and rates have a physical maximum (scenarios/README.md, Bounds): beyond it a run
+# would never end or fill the disk.
+cli_error(huge_duration 1 "huge_duration\\.toml:5:14: simulation\\.duration_s: expected a number in \\(0, 3600\\], got 1e\\+308"
+          COMMAND check ${t}/huge_duration.toml)
+cli_error(huge_physics_rate 1 "huge_physics_rate\\.toml:6:19: simulation\\.physics_rate_hz: expected a number in \\(0, 100000\\]"
+          COMMAND check ${t}/huge_physics_rate.toml)
+cli_error(huge_flight_rate 1 "huge_flight_rate\\.toml:8:11: flight_computer\\.rate_hz: expected a number in \\(0, 10000\\]"
+          COMMAND check ${t}/huge_flight_rate.toml)
+cli_error(huge_sensor_rate 1 "huge_sensor_rate\\.toml:8:11: sensors\\.barometer\\.rate_hz: expected a number in \\(0, 100000\\]"
+          COMMAND check ${t}/huge_sensor_rate.toml)
+cli_error(huge_motor_noise_rate 1 "huge_motor_noise_rate\\.toml:9:23: actuators\\.motor_noise_rate_hz: expected a number in \\(0, 100000\\]"
+          COMMAND check ${t}/huge_motor_noise_rate.toml)
+# A last line without its newline is a reading like the others, not a truncated log row.
+cli_error(bench_garbage_last_line 1 "bench_garbage_last_line\\.csv:4: thrust_g 'garbage' is not a number"
+          COMMAND bench fit ${t}/bench_garbage_last_line.csv)
