@@ -12,6 +12,7 @@
 #include "compare/interrupt.hpp"
 #include "compare/plan.hpp"
 #include "compare/runs.hpp"
+#include "compare/report_table.hpp"
 #include "compare/summary.hpp"
 #include "report/report.hpp"
 
@@ -145,14 +146,7 @@ report::ReportInput report_input(const compare::Plan& plan, const compare::Summa
                        read_text_file(r.folder / "metrics.json").value_or(""), compare::outcome_name(r.outcome),
                        r.message});
   }
-  const report::Better better[] = {report::Better::lower, report::Better::higher, report::Better::none};
-  for (const compare::FigureInfo& f : summary.figures)
-    in.metrics.columns.push_back({f.name, f.unit, better[int(f.better)]});
-  for (const compare::VariantSummary& v : summary.variants) {
-    report::MetricsRow row{v.name, int(v.counts.runs), int(v.counts.runs - v.counts.completed), {}};
-    for (const compare::Statistics& s : v.statistics) row.cells.push_back({s.mean, s.std, s.worst});
-    in.metrics.rows.push_back(std::move(row));
-  }
+  in.metrics = compare::report_table(summary);
   return in;
 }
 

@@ -1,6 +1,7 @@
 #include "compare/runs.hpp"
 
 #include <algorithm>
+#include <csignal>
 #include <charconv>
 #include <fmt/format.h>
 #include <fstream>
@@ -130,7 +131,9 @@ bool classify(RunOutcome& run, ChildExit&& exit, const Isolation& limits) {
                                 limits.timeout_s);
       return false;
     case ChildExit::How::signalled:
-      run.outcome = Outcome::signalled;
+      // SIGKILL comes from outside (the OOM killer, kill -9; a timeout is classified above);
+      // any other signal from the run itself (a segfault, an abort).
+      run.outcome = exit.code == SIGKILL ? Outcome::killed : Outcome::signalled;
       run.message = fmt::format("the run's process was killed by {}", signal_description(exit.code));
       return false;
     case ChildExit::How::stopped:
@@ -162,19 +165,7 @@ bool classify(RunOutcome& run, ChildExit&& exit, const Isolation& limits) {
 
 }  // namespace
 
-const char* outcome_name(Outcome outcome) {
-  switch (outcome) {
-    case Outcome::completed: return "completed";
-    case Outcome::crashed: return "crashed";
-    case Outcome::plugin_failed: return "plugin_failed";
-    case Outcome::non_finite: return "non_finite";
-    case Outcome::error: return "error";
-    case Outcome::signalled: return "signal";
-    case Outcome::timed_out: return "timeout";
-    case Outcome::interrupted: return "interrupted";
-  }
-  return "?";
-}
+const char* outcome_name(Outcome outcome) { return run::outcome_id(outcome).data(); }
 
 namespace {
 

@@ -10,15 +10,14 @@
 #include "compare/isolated.hpp"
 #include "compare/plan.hpp"
 #include "compare/progress.hpp"
+#include "run/outcome.hpp"
 #include "run/simulation.hpp"
 
 namespace gnc::compare {
 
-// How a run ended. The first four are the simulator's own statuses (run::RunStatus); the rest
-// are what the parent saw of a child that gave no result; `interrupted`: stopped, or never
-// started, because the compare was interrupted (Ctrl-C, SIGTERM).
-enum class Outcome { completed, crashed, plugin_failed, non_finite, error, signalled, timed_out, interrupted };
-const char* outcome_name(Outcome outcome);  // "completed", ..., "signal", "timeout", "interrupted"
+// How a run ended, in the one vocabulary of run/outcome.hpp.
+using Outcome = run::Outcome;
+const char* outcome_name(Outcome outcome);  // its id: "completed", ..., "signal", "interrupted"
 
 struct RunOutcome {
   std::size_t variant = 0;  // index into Plan::variants

@@ -13,45 +13,62 @@ namespace gnc::compare {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-constexpr const char* column_names[] = {"mean", "std", "worst"};
 constexpr const char* better_names[] = {"lower", "higher", "none"};
+constexpr std::size_t bootstrap_resamples = 1000;
+constexpr uint64_t bootstrap_seed = 0x67636c6162;  // fixed: the same values give the same interval
+constexpr double meaningful_fraction = 0.01;        // medians at least 1 % apart
 
-Statistics statistics(std::vector<double> values, Better better) {
+// The median of sorted values; NaN for none.
+double sorted_median(const std::vector<double>& sorted) {
+  const std::size_t n = sorted.size();
+  if (n == 0) return nan;
+  if (n % 2) return sorted[n / 2];
+  const double a = sorted[n / 2 - 1], b = sorted[n / 2];
+  return a == b ? a : (a + b) / 2;  // (inf + inf) / 2 stays inf
+}
+
+Statistics statistics(std::vector<double> values, Better better, std::size_t runs) {
   std::erase_if(values, [](double v) { return std::isnan(v); });
-  if (values.empty()) return {nan, nan, nan, nan, nan, 0};
+  if (values.empty()) return {nan, nan, nan, nan, nan, nan, nan, nan, 0, runs};
   const double n = double(values.size());
   double sum = 0;
   for (double v : values) sum += v;
   const double mean = sum / n;
   double sum_sq = 0;
   for (double v : values) sum_sq += (v - mean) * (v - mean);  // NaN once a value is infinite
-  const auto [min, max] = std::minmax_element(values.begin(), values.end());
-  return {mean, values.size() > 1 ? std::sqrt(sum_sq / (n - 1)) : 0.0, *min, *max,
-          better == Better::higher ? *min : *max, values.size()};
+  std::sort(values.begin(), values.end());
+  const std::array<double, 2> interval = median_interval(values);
+  return {mean, values.size() > 1 ? std::sqrt(sum_sq / (n - 1)) : 0.0, values.front(), values.back(),
+          better == Better::higher ? values.front() : values.back(), sorted_median(values),
+          interval[0], interval[1], values.size(), runs};
 }
 
-double column_value(const Statistics& s, int column) {
-  return column == mean_column ? s.mean : column == std_column ? s.std : s.worst;
+// Whether `a` is meaningfully better than `b` by the one rule (summary.hpp, summarize).
+bool meaningfully_better(const Statistics& a, const Statistics& b, Better better) {
+  const bool separated = better == Better::lower ? a.median_high < b.median_low : a.median_low > b.median_high;
+  const double difference = std::fabs(a.median - b.median);  // NaN for inf - inf: not different
+  const double scale = std::max(std::fabs(a.median), std::fabs(b.median));
+  return separated && difference >= meaningful_fraction * scale;
 }
 
 void mark_best(Summary& summary) {
-  for (std::size_t f = 0; f < summary.figures.size(); ++f)
-    for (int column = 0; column < 3; ++column) {
-      if (summary.figures[f].better == Better::none) continue;
-      // A smaller spread is better whichever way the figure points.
-      const bool larger = summary.figures[f].better == Better::higher && column != std_column;
-      std::vector<double> values;
-      for (const VariantSummary& v : summary.variants) {
-        const double value = column_value(v.statistics[f], column);
-        if (!std::isnan(value)) values.push_back(value);
-      }
-      if (values.size() < 2) continue;
-      const auto [low, high] = std::minmax_element(values.begin(), values.end());
-      if (*low == *high) continue;  // no difference, nothing to mark
-      const double best = larger ? *high : *low;
-      for (VariantSummary& v : summary.variants)
-        v.best[f][column] = column_value(v.statistics[f], column) == best;
+  for (std::size_t f = 0; f < summary.figures.size(); ++f) {
+    const Better better = summary.figures[f].better;
+    if (better == Better::none) continue;
+    std::vector<VariantSummary*> ranked;
+    for (VariantSummary& v : summary.variants)
+      if (v.ranked && v.statistics[f].count > 0) ranked.push_back(&v);
+    if (ranked.size() < 2) continue;  // nothing to rank against
+    VariantSummary* best = ranked.front();
+    for (VariantSummary* v : ranked) {
+      const double m = v->statistics[f].median, b = best->statistics[f].median;
+      if (better == Better::lower ? m < b : m > b) best = v;
     }
+    const bool beats_all = std::all_of(ranked.begin(), ranked.end(), [&](const VariantSummary* v) {
+      return v == best || meaningfully_better(best->statistics[f], v->statistics[f], better);
+    });
+    best->best[f] = beats_all;
+  }
 }
 
 const run::Figure* find_figure(const RunOutcome& run, const std::string& name) {
@@ -68,6 +85,13 @@ std::vector<FigureInfo> collect_figures(const std::vector<RunOutcome>& runs) {
       if (std::none_of(figures.begin(), figures.end(),
                        [&](const FigureInfo& known) { return known.name == f.name; }))
         figures.push_back({f.name, f.unit, figure_better(f.name)});
+  return figures;
+}
+
+// The summary's figures: "crashed" is an outcome, counted with the others, not a statistic.
+std::vector<FigureInfo> summary_figures(const std::vector<RunOutcome>& runs) {
+  std::vector<FigureInfo> figures = collect_figures(runs);
+  std::erase_if(figures, [](const FigureInfo& f) { return f.name == "crashed"; });
   return figures;
 }
 
@@ -96,14 +120,62 @@ std::string column_name(const FigureInfo& f) {
   return unit.empty() ? f.name : fmt::format("{}_{}", f.name, unit);
 }
 
-std::vector<std::string> count_cells(const Counts& c) {
-  return {fmt::format("{}", c.runs),    fmt::format("{}", c.completed),
-          fmt::format("{}", c.crashed), fmt::format("{}", c.failed),
-          fmt::format("{}", c.signalled), fmt::format("{}", c.timed_out),
-          fmt::format("{}", c.interrupted)};
+// "18/20": a count with the runs it is out of.
+std::string of_runs(std::size_t count, std::size_t runs) { return fmt::format("{}/{}", count, runs); }
+
+std::string percent(std::size_t count, std::size_t runs) {
+  return runs ? fmt::format("{:.0f} %", 100.0 * double(count) / double(runs)) : "-";
 }
-const std::vector<std::string> count_header = {"runs", "completed", "crashed", "failed", "signal",
-                                               "timeout", "interrupted"};
+
+// The outcomes the count tables show: completed (the success rate) first, crashed always (the
+// failure a reader asks about first), then every other outcome some run ended with.
+std::vector<Outcome> shown_outcomes(const Summary& summary) {
+  std::vector<Outcome> shown = {Outcome::completed, Outcome::crashed};
+  for (std::size_t i = 0; i < run::outcome_count; ++i) {
+    const Outcome o = Outcome(i);
+    if (o == Outcome::completed || o == Outcome::crashed) continue;
+    if (std::any_of(summary.variants.begin(), summary.variants.end(),
+                    [&](const VariantSummary& v) { return v.counts[o] > 0; }))
+      shown.push_back(o);
+  }
+  return shown;
+}
+
+std::vector<std::vector<std::string>> count_rows(const Summary& summary) {
+  const std::vector<Outcome> shown = shown_outcomes(summary);
+  std::vector<std::string> header = {"variant", "success"};
+  for (Outcome o : shown) header.emplace_back(run::outcome_label(o));
+  std::vector<std::vector<std::string>> rows = {header};
+  for (const VariantSummary& v : summary.variants) {
+    std::vector<std::string> row = {v.name + (v.ranked ? "" : "!"),
+                                    percent(v.counts[Outcome::completed], v.counts.runs)};
+    for (Outcome o : shown) row.push_back(of_runs(v.counts[o], v.counts.runs));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// The figure cells of one variant: median (best marked), its interval, mean ± std, worst, n.
+std::vector<std::string> figure_cells(const Statistics& s, bool best) {
+  return {short_number(s.median) + (best ? "*" : " "),
+          s.count ? fmt::format("{}..{}", short_number(s.median_low), short_number(s.median_high)) : "-",
+          !s.count ? "-" : std::isfinite(s.mean) ? fmt::format("{}±{}", short_number(s.mean), short_number(s.std))
+                                                 : short_number(s.mean),
+          short_number(s.worst), of_runs(s.count, s.runs)};
+}
+const std::vector<std::string> figure_header = {"median ", "95% CI", "mean±std", "worst", "n"};
+
+constexpr const char* ranking_note =
+    "n: the runs a figure is taken over (completed runs; recovery_entered, shutdown: those where "
+    "it happened) of all the variant's runs. Settling time inf: never settled.";
+}  // namespace
+
+const char* const best_rule =
+    "best: the best median among the variants whose runs all completed, when against every other "
+    "such variant the 95 % bootstrap intervals of the medians do not overlap and the medians "
+    "differ by >= 1 %; a variant with a failed run (!) is never best.";
+
+namespace {
 
 std::vector<std::size_t> column_widths(const std::vector<std::vector<std::string>>& rows) {
   std::vector<std::size_t> width;
@@ -152,158 +224,195 @@ void write_file(const std::filesystem::path& file, const std::string& text) {
 Better figure_better(const std::string& name) {
   if (name == "flown") return Better::higher;
   if (name == "recovery_entered" || name == "shutdown") return Better::none;
+  // A step's time and size come from the reference: what was asked, not how well it was flown.
+  if (name.ends_with("_at") || name.ends_with("_size")) return Better::none;
   return Better::lower;
 }
 
 double comparable(const run::Figure& figure) {
   if (!run::never_happened(figure)) return figure.value;
   // Never settled ranks last; an event that never happened is left out of its statistics.
-  return figure.name.ends_with("_settling_time") ? std::numeric_limits<double>::infinity() : nan;
+  const bool step_time = figure.name.ends_with("_settling_time") || figure.name.ends_with("_rise_time");
+  return step_time ? std::numeric_limits<double>::infinity() : nan;
 }
 
 Summary summarize(const std::vector<std::string>& variant_names, const std::vector<RunOutcome>& runs) {
   Summary summary;
-  summary.figures = collect_figures(runs);
+  summary.figures = summary_figures(runs);
   for (std::size_t v = 0; v < variant_names.size(); ++v) {
     VariantSummary s;
     s.name = variant_names[v];
     for (const RunOutcome& r : runs) {
       if (r.variant != v) continue;
       ++s.counts.runs;
-      switch (r.outcome) {
-        case Outcome::completed: ++s.counts.completed; break;
-        case Outcome::crashed: ++s.counts.crashed; break;
-        case Outcome::plugin_failed:
-        case Outcome::non_finite:
-        case Outcome::error: ++s.counts.failed; break;
-        case Outcome::signalled: ++s.counts.signalled; break;
-        case Outcome::timed_out: ++s.counts.timed_out; break;
-        case Outcome::interrupted: ++s.counts.interrupted; break;
-      }
+      ++s.counts.outcomes[std::size_t(r.outcome)];
     }
+    s.ranked = s.counts.all_completed();
     for (const FigureInfo& f : summary.figures) {
       std::vector<double> values;
       for (const RunOutcome& r : runs)
         if (r.variant == v && r.outcome == Outcome::completed)
           if (const run::Figure* figure = find_figure(r, f.name)) values.push_back(comparable(*figure));
-      s.statistics.push_back(statistics(std::move(values), f.better));
+      s.statistics.push_back(statistics(std::move(values), f.better, s.counts.runs));
     }
-    s.best.assign(summary.figures.size(), {false, false, false});
+    s.best.assign(summary.figures.size(), false);
     summary.variants.push_back(std::move(s));
   }
   mark_best(summary);
   return summary;
 }
 
-std::string format_table(const Summary& summary) {
-  std::vector<std::vector<std::string>> counts = {{"variant"}};
-  counts[0].insert(counts[0].end(), count_header.begin(), count_header.end());
-  for (const VariantSummary& v : summary.variants) {
-    counts.push_back({v.name});
-    const auto cells = count_cells(v.counts);
-    counts.back().insert(counts.back().end(), cells.begin(), cells.end());
+std::array<double, 2> median_interval(std::vector<double> values) {
+  std::erase_if(values, [](double v) { return std::isnan(v); });
+  const std::size_t n = values.size();
+  if (n == 0) return {nan, nan};
+  std::sort(values.begin(), values.end());
+  // Each resample draws n indices into the sorted values; its median is found by counting the
+  // draws per index (O(n), no sort), so 10^5 runs stay cheap.
+  SplitMix64 random(bootstrap_seed);  // monte_carlo.hpp: the same numbers everywhere
+  std::vector<uint32_t> draws(n);
+  std::vector<double> medians(bootstrap_resamples);
+  for (double& median : medians) {
+    std::fill(draws.begin(), draws.end(), 0);
+    for (std::size_t i = 0; i < n; ++i) ++draws[random.next() % n];
+    // The values of ranks (n - 1) / 2 and n / 2 (equal for odd n), ranks counted from 0.
+    std::size_t seen = 0, index = 0;
+    double low = nan;
+    for (; index < n; ++index) {
+      seen += draws[index];
+      if (std::isnan(low) && seen > (n - 1) / 2) low = values[index];
+      if (seen > n / 2) break;
+    }
+    const double high = values[index];
+    median = low == high ? low : (low + high) / 2;
   }
+  std::sort(medians.begin(), medians.end());
+  // Percentiles 2.5 and 97.5 of the resampled medians.
+  const auto at = [&](double q) { return medians[std::size_t(std::lround(q * double(medians.size() - 1)))]; };
+  return {at(0.025), at(0.975)};
+}
 
-  // Figures down, variants across: one group of mean, std, worst per variant, its name above.
+std::string format_table(const Summary& summary) {
+  // Figures down, variants across: one group of cells per variant, its name above.
   std::vector<std::vector<std::string>> rows = {{"figure", "unit"}};
   for (std::size_t i = 0; i < summary.variants.size(); ++i)
-    rows[0].insert(rows[0].end(), {"mean ", "std ", "worst "});
+    rows[0].insert(rows[0].end(), figure_header.begin(), figure_header.end());
   for (std::size_t f = 0; f < summary.figures.size(); ++f) {
     std::vector<std::string> row = {summary.figures[f].name, summary.figures[f].unit};
-    for (const VariantSummary& v : summary.variants)
-      for (int column = 0; column < 3; ++column)
-        row.push_back(short_number(column_value(v.statistics[f], column)) +
-                      (v.best[f][column] ? "*" : " "));
+    for (const VariantSummary& v : summary.variants) {
+      const auto cells = figure_cells(v.statistics[f], v.best[f]);
+      row.insert(row.end(), cells.begin(), cells.end());
+    }
     rows.push_back(std::move(row));
   }
+  const std::size_t group_size = figure_header.size();
   std::vector<std::size_t> width = column_widths(rows);
   std::string names;
   for (std::size_t g = 0; g < summary.variants.size(); ++g) {
-    const std::size_t first = 2 + 3 * g;
+    const std::size_t first = 2 + group_size * g;
     std::size_t start = 0;
     for (std::size_t i = 0; i < first; ++i) start += width[i] + 2;
-    const std::size_t group = width[first] + width[first + 1] + width[first + 2] + 4;
-    const std::string& name = summary.variants[g].name;
-    if (name.size() > group) width[first + 2] += name.size() - group;  // widen to fit the name
+    std::size_t group = 2 * (group_size - 1);
+    for (std::size_t i = 0; i < group_size; ++i) group += width[first + i];
+    const VariantSummary& v = summary.variants[g];
+    const std::string name = v.name + (v.ranked ? "" : "!");
+    if (name.size() > group) width[first + group_size - 1] += name.size() - group;  // widen to fit
     names.resize(start, ' ');
     names += name;
   }
-  return render(counts, 1) + "\n" + names + "\n" + render(rows, 2, width) +
-         "* best of the variants in its column, over completed runs only. Settling time inf: never "
-         "settled; recovery_entered, shutdown: over the runs where they happened, unmarked.\n";
+  return render(count_rows(summary), 1) + "\n" + names + "\n" + render(rows, 2, width) +
+         fmt::format("* {}\n{}\n", best_rule, ranking_note);
 }
 
 std::string format_markdown(const Summary& summary) {
-  std::string md = "| variant | " + fmt::format("{}", fmt::join(count_header, " | ")) + " |\n|---|";
-  for (std::size_t i = 0; i < count_header.size(); ++i) md += "--:|";
-  md += "\n";
-  for (const VariantSummary& v : summary.variants)
-    md += fmt::format("| {} | {} |\n", v.name, fmt::join(count_cells(v.counts), " | "));
+  const auto counts = count_rows(summary);
+  std::string md;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    md += fmt::format("| {} |\n", fmt::join(counts[r], " | "));
+    if (r == 0) {
+      md += "|---|";
+      for (std::size_t i = 1; i < counts[0].size(); ++i) md += "--:|";
+      md += "\n";
+    }
+  }
   md += "\n| figure | unit |";
   for (const VariantSummary& v : summary.variants)
-    for (const char* column : column_names) md += fmt::format(" {} {} |", v.name, column);
+    for (const std::string& column : figure_header)
+      md += fmt::format(" {}{} {} |", v.name, v.ranked ? "" : "!", column.substr(0, column.find_last_not_of(' ') + 1));
   md += "\n|---|---|";
-  for (std::size_t i = 0; i < summary.variants.size() * 3; ++i) md += "--:|";
+  for (std::size_t i = 0; i < summary.variants.size() * figure_header.size(); ++i) md += "--:|";
   md += "\n";
   for (std::size_t f = 0; f < summary.figures.size(); ++f) {
     md += fmt::format("| {} | {} |", summary.figures[f].name, summary.figures[f].unit);
-    for (const VariantSummary& v : summary.variants)
-      for (int column = 0; column < 3; ++column) {
-        const std::string value = short_number(column_value(v.statistics[f], column));
-        md += v.best[f][column] ? fmt::format(" **{}** |", value) : fmt::format(" {} |", value);
-      }
+    for (const VariantSummary& v : summary.variants) {
+      std::vector<std::string> cells = figure_cells(v.statistics[f], false);
+      cells[0].pop_back();  // the text table's room for '*'
+      if (v.best[f]) cells[0] = fmt::format("**{}**", cells[0]);
+      for (const std::string& cell : cells) md += fmt::format(" {} |", cell);
+    }
     md += "\n";
   }
-  return md + "\nBold: the best of the variants in its column, over completed runs only. "
-              "Settling time inf: never settled; recovery_entered, shutdown: over the runs where "
-              "they happened, unmarked.\n";
+  return md + fmt::format("\nBold: {}\n{}\n", best_rule, ranking_note);
 }
 
 std::string format_summary_csv(const Summary& summary) {
-  std::string csv = "variant,figure,unit,count,mean,std,min,max,worst,best_mean,best_std,best_worst\n";
-  for (const VariantSummary& v : summary.variants)
+  std::string csv = "variant,figure,unit,runs,count,median,median_low,median_high,mean,std,min,max,worst,"
+                    "ranked,best\n";
+  for (const VariantSummary& v : summary.variants) {
+    // The outcomes first, as figures of their own: the count of runs that ended so, out of
+    // `runs`, with the rate as the mean.
+    for (std::size_t i = 0; i < run::outcome_count; ++i) {
+      const std::size_t n = v.counts.outcomes[i];
+      csv += fmt::format("{},{},runs,{},{},,,,{},,,,,{},0\n", csv_field(v.name), run::outcome_words[i].id,
+                         v.counts.runs, n, v.counts.runs ? exact_number(double(n) / double(v.counts.runs)) : "",
+                         int(v.ranked));
+    }
     for (std::size_t f = 0; f < summary.figures.size(); ++f) {
       const Statistics& s = v.statistics[f];
-      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(v.name),
-                         summary.figures[f].name, csv_field(summary.figures[f].unit),
-                         s.count, exact_number(s.mean), exact_number(s.std),
-                         exact_number(s.min), exact_number(s.max), exact_number(s.worst),
-                         int(v.best[f][0]), int(v.best[f][1]), int(v.best[f][2]));
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(v.name),
+                         summary.figures[f].name, csv_field(summary.figures[f].unit), s.runs, s.count,
+                         exact_number(s.median), exact_number(s.median_low), exact_number(s.median_high),
+                         exact_number(s.mean), exact_number(s.std), exact_number(s.min), exact_number(s.max),
+                         exact_number(s.worst), int(v.ranked), int(v.best[f]));
     }
+  }
   return csv;
 }
 
 std::string format_summary_json(const Summary& summary, const Plan& plan,
                                 const std::vector<RunOutcome>& runs) {
   const Dispersion& d = plan.monte_carlo.dispersion;
-  std::vector<std::string> seeds, figures, variants, run_items;
+  std::vector<std::string> seeds, figures, variants, run_items, vocabulary;
   for (uint64_t s : plan.monte_carlo.seeds) seeds.push_back(fmt::format("{}", s));
+  for (const run::OutcomeWords& w : run::outcome_words)
+    vocabulary.push_back(fmt::format("{{\"id\": {}, \"label\": {}, \"meaning\": {}}}", json::quote(std::string(w.id)),
+                                     json::quote(std::string(w.label)), json::quote(std::string(w.meaning))));
   for (const FigureInfo& f : summary.figures)
     figures.push_back(fmt::format("{{\"name\": {}, \"unit\": {}, \"better\": {}}}",
                                   json::quote(f.name), json::quote(f.unit),
                                   json::quote(better_names[int(f.better)])));
   for (std::size_t i = 0; i < summary.variants.size(); ++i) {
     const VariantSummary& v = summary.variants[i];
-    std::vector<std::string> stats;
+    std::vector<std::string> stats, outcomes;
     for (std::size_t f = 0; f < summary.figures.size(); ++f) {
       const Statistics& s = v.statistics[f];
-      std::vector<std::string> best;
-      for (int column = 0; column < 3; ++column)
-        if (v.best[f][column]) best.push_back(json::quote(column_names[column]));
       stats.push_back(fmt::format(
-          "{}: {{\"count\": {}, \"mean\": {}, \"std\": {}, \"min\": {}, \"max\": {}, \"worst\": {}, "
-          "\"best\": {}}}",
-          json::quote(summary.figures[f].name), s.count, json::number(s.mean), json::number(s.std),
-          json::number(s.min), json::number(s.max), json::number(s.worst), json_list(best)));
+          "{}: {{\"runs\": {}, \"count\": {}, \"median\": {}, \"median_interval\": [{}, {}], \"mean\": {}, "
+          "\"std\": {}, \"min\": {}, \"max\": {}, \"worst\": {}, \"best\": {}}}",
+          json::quote(summary.figures[f].name), s.runs, s.count, json::number(s.median),
+          json::number(s.median_low), json::number(s.median_high), json::number(s.mean), json::number(s.std),
+          json::number(s.min), json::number(s.max), json::number(s.worst), bool(v.best[f])));
     }
-    const Counts& c = v.counts;
+    for (std::size_t o = 0; o < run::outcome_count; ++o)
+      outcomes.push_back(fmt::format("{}: {}", json::quote(std::string(run::outcome_words[o].id)),
+                                     v.counts.outcomes[o]));
+    const double success = v.counts.runs ? double(v.counts[Outcome::completed]) / double(v.counts.runs) : nan;
     variants.push_back(fmt::format(
-        "{{\"name\": {}, \"folder\": {}, \"scenario\": {}, \"runs\": {}, \"completed\": {}, "
-        "\"crashed\": {}, \"failed\": {}, \"signalled\": {}, \"timed_out\": {}, "
-        "\"interrupted\": {},\n     \"figures\": {{\n      {}}}}}",
+        "{{\"name\": {}, \"folder\": {}, \"scenario\": {}, \"runs\": {}, \"success_rate\": {}, "
+        "\"ranked\": {},\n     \"outcomes\": {{{}}},\n     \"figures\": {{\n      {}}}}}",
         json::quote(v.name), json::quote(plan.variants[i].folder),
-        json::quote(plan.variants[i].scenario.file.string()), c.runs, c.completed, c.crashed,
-        c.failed, c.signalled, c.timed_out, c.interrupted, fmt::join(stats, ",\n      ")));
+        json::quote(plan.variants[i].scenario.file.string()), v.counts.runs, json::number(success), v.ranked,
+        fmt::join(outcomes, ", "), fmt::join(stats, ",\n      ")));
   }
   for (const RunOutcome& r : runs)
     run_items.push_back(fmt::format(
@@ -313,14 +422,16 @@ std::string format_summary_json(const Summary& summary, const Plan& plan,
         json::quote(r.message), json::number(r.end_time_s), r.ticks,
         json::quote(r.folder.string())));
   return fmt::format(
-      "{{\n  \"schema\": \"gnclab.compare.summary/1\",\n  \"seeds\": {},\n"
+      "{{\n  \"schema\": \"gnclab.compare.summary/2\",\n  \"seeds\": {},\n"
       "  \"dispersion\": {{\"mass_rel\": {}, \"inertia_rel\": {}, \"motor_strength_rel\": {}, "
       "\"initial_position_m\": [{}, {}, {}]}},\n"
+      "  \"outcomes\": [\n    {}\n  ],\n  \"best_rule\": {},\n"
       "  \"figures\": [\n    {}\n  ],\n  \"variants\": [\n    {}\n  ],\n  \"runs\": [\n    {}\n  ]\n}}\n",
       json_list(seeds), json::number(d.mass_rel), json::number(d.inertia_rel),
       json::number(d.motor_strength_rel), json::number(d.initial_position_m[0]),
       json::number(d.initial_position_m[1]), json::number(d.initial_position_m[2]),
-      fmt::join(figures, ",\n    "), fmt::join(variants, ",\n    "), fmt::join(run_items, ",\n    "));
+      fmt::join(vocabulary, ",\n    "), json::quote(best_rule), fmt::join(figures, ",\n    "),
+      fmt::join(variants, ",\n    "), fmt::join(run_items, ",\n    "));
 }
 
 std::string format_runs_csv(const Plan& plan, const std::vector<RunOutcome>& runs) {
@@ -354,7 +465,7 @@ std::string format_failures(const Plan& plan, const std::vector<RunOutcome>& run
     if (r.outcome == Outcome::completed) continue;
     if (++failed > at_most) continue;
     out += fmt::format("  {} seed {}: {}: {}\n", plan.variants[r.variant].name, r.seed,
-                       outcome_name(r.outcome), r.message);
+                       run::outcome_label(r.outcome), r.message);
     ++listed;
   }
   if (failed > listed) out += fmt::format("  ... and {} more (runs.csv lists every run)\n", failed - listed);

@@ -17,9 +17,10 @@ namespace gnc::compare {
 // Statistics of one figure over a variant's completed runs. NaN when there are no values.
 struct Statistics {
   double mean, std, min, max, worst;  // std: sample (n - 1), 0 for one value
+  double median, median_low, median_high;  // the median and its 95 % bootstrap interval
   std::size_t count;                  // values that went in (runs where the event happened)
+  std::size_t runs;                   // the variant's runs, completed or not: "count of runs"
 };
-enum Column { mean_column, std_column, worst_column };  // the columns that get a best mark
 
 // Which way a figure is better. Event times (recovery_entered, shutdown) have no better way.
 enum class Better { lower, higher, none };
@@ -29,40 +30,53 @@ struct FigureInfo {
   Better better = Better::lower;  // worst = max for lower, min for higher; none: max, unmarked
 };
 
-// How gnclab's figures are compared: "flown" is better longer, event times have no direction,
-// every other figure is better smaller.
+// How gnclab's figures are compared: "flown" is better longer; event times and a step's time
+// and size (`*_at`, `*_size`) have no direction; every other figure is better smaller.
 Better figure_better(const std::string& name);
 
+// How many of a variant's runs ended each way (run/outcome.hpp).
 struct Counts {
-  std::size_t runs = 0, completed = 0, crashed = 0, failed = 0, signalled = 0, timed_out = 0,
-              interrupted = 0;
+  std::size_t runs = 0;
+  std::array<std::size_t, run::outcome_count> outcomes{};
+  std::size_t operator[](Outcome o) const { return outcomes[std::size_t(o)]; }
+  bool all_completed() const { return runs > 0 && (*this)[Outcome::completed] == runs; }
 };
 
 struct VariantSummary {
   std::string name;
   Counts counts;
+  bool ranked = false;                  // every run completed: may be marked best
   std::vector<Statistics> statistics;   // one per Summary::figures
-  std::vector<std::array<bool, 3>> best;  // [figure][Column]: best of all variants
+  std::vector<bool> best;               // per figure: meaningfully the best (see summarize)
 };
 
 struct Summary {
-  std::vector<FigureInfo> figures;  // in the order the runs report them
+  std::vector<FigureInfo> figures;  // in the order the runs report them, without "crashed"
   std::vector<VariantSummary> variants;
 };
 
-// The value a figure contributes to the statistics, where its -1 means "never": a settling time
-// that never settled counts as +infinity (never the best); an event that never happened
+// The value a figure contributes to the statistics, where its -1 means "never": a settling or
+// rise time that never came counts as +infinity (never the best); an event that never happened
 // (recovery_entered, shutdown) is NaN and left out, so the statistics are over the runs where
 // it happened.
 double comparable(const run::Figure& figure);
 
-// Statistics over each variant's completed runs only: an early-ended run's metrics cover a
-// shorter flight and would flatter it; the counts say how many runs ended otherwise. A column's
-// best is marked when the variants' values differ (a tie for best marks each tied variant).
+// The 95 % percentile-bootstrap interval of the median of `values` (1000 resamples from a
+// fixed seed: the same values give the same interval). {NaN, NaN} for no values.
+std::array<double, 2> median_interval(std::vector<double> values);
+
+// Statistics over each variant's completed runs (an early-ended run's metrics cover a shorter
+// flight and would flatter it); each Statistics says over how many of the runs it is taken and
+// the counts how every run ended ("crashed" is a count there, not a figure). The one ranking
+// rule: among the ranked variants (every run completed; at least two of them), the one with
+// the best median is marked best on a figure when, against every other ranked variant, the two
+// medians' 95 % bootstrap intervals do not overlap and the medians differ by at least 1 % of
+// the larger magnitude. A variant with a run that did not complete is never best.
 Summary summarize(const std::vector<std::string>& variant_names,
                   const std::vector<RunOutcome>& runs);
+extern const char* const best_rule;  // that rule in a sentence, for the tables' notes
 
-std::string format_table(const Summary& summary);     // aligned text, best marked '*'
+std::string format_table(const Summary& summary);     // aligned text, best marked '*', unranked '!'
 std::string format_markdown(const Summary& summary);  // best in bold
 std::string format_summary_csv(const Summary& summary);
 std::string format_summary_json(const Summary& summary, const Plan& plan,

@@ -86,9 +86,69 @@ Decimated MinMaxDecimator::finish() {
   return std::move(out_);
 }
 
+void StreamQuantile::add(double x) {
+  if (std::isnan(x)) return;
+  if (count_ < 5) {
+    // The first five: kept sorted, exact.
+    std::size_t i = count_++;
+    for (; i > 0 && height_[i - 1] > x; --i) height_[i] = height_[i - 1];
+    height_[i] = x;
+    if (count_ == 5)
+      for (int k = 0; k < 5; ++k) position_[k] = k + 1;
+    return;
+  }
+  // The cell of x among the markers; the extreme markers follow the extremes.
+  int cell;
+  if (x < height_[0]) {
+    height_[0] = x;
+    cell = 0;
+  } else if (x >= height_[4]) {
+    height_[4] = std::max(height_[4], x);
+    cell = 3;
+  } else {
+    cell = 0;
+    while (cell < 3 && x >= height_[cell + 1]) ++cell;
+  }
+  for (int k = cell + 1; k < 5; ++k) position_[k] += 1;
+  ++count_;
+  // Where the markers should be now: 1, 1 + (n-1) p/2, 1 + (n-1) p, 1 + (n-1) (1+p)/2, n.
+  const double n = double(count_);
+  const std::array<double, 5> desired = {1, 1 + (n - 1) * p_ / 2, 1 + (n - 1) * p_,
+                                         1 + (n - 1) * (1 + p_) / 2, n};
+  for (int k = 1; k < 4; ++k) {
+    const double d = desired[k] - position_[k];
+    if ((d >= 1 && position_[k + 1] - position_[k] > 1) || (d <= -1 && position_[k - 1] - position_[k] < -1)) {
+      const double s = d > 0 ? 1 : -1;
+      const double q = height_[k], qp = height_[k + 1], qm = height_[k - 1];
+      const double np = position_[k + 1], nk = position_[k], nm = position_[k - 1];
+      // The piecewise-parabolic prediction; the linear one where it would leave the neighbours.
+      const double parabolic =
+          q + s / (np - nm) * ((nk - nm + s) * (qp - q) / (np - nk) + (np - nk - s) * (q - qm) / (nk - nm));
+      if (qm < parabolic && parabolic < qp) height_[k] = parabolic;
+      else height_[k] = q + s * (s > 0 ? (qp - q) / (np - nk) : (qm - q) / (nm - nk));
+      position_[k] += s;
+    }
+  }
+}
+
+double StreamQuantile::value() const {
+  if (count_ == 0) return nan;
+  if (count_ <= 5) {
+    // Linear interpolation between the order statistics, as numpy's default.
+    const double rank = p_ * double(count_ - 1);
+    const std::size_t below = std::size_t(std::floor(rank));
+    const std::size_t above = std::min<std::size_t>(below + 1, count_ - 1);
+    return height_[below] + (rank - double(below)) * (height_[above] - height_[below]);
+  }
+  return height_[2];
+}
+
 BandAccumulator::BandAccumulator(std::size_t signals, TimeBins bins)
     : bins_(bins), signals_(signals), sum_of_means_(bins.count() * signals, 0),
       min_(bins.count() * signals, inf), max_(bins.count() * signals, -inf),
+      median_(bins.count() * signals, StreamQuantile(0.5)),
+      low_(bins.count() * signals, StreamQuantile(band_low_quantile)),
+      high_(bins.count() * signals, StreamQuantile(band_high_quantile)),
       runs_(bins.count() * signals, 0), sum_(signals), count_(signals) {}
 
 void BandAccumulator::add(double t, const double* values) {
@@ -113,8 +173,13 @@ void BandAccumulator::add(double t, const double* values) {
 void BandAccumulator::fold_bin() {
   for (std::size_t s = 0; s < signals_; ++s) {
     if (count_[s] == 0) continue;
-    sum_of_means_[bin_ * signals_ + s] += sum_[s] / count_[s];
-    ++runs_[bin_ * signals_ + s];
+    const std::size_t k = bin_ * signals_ + s;
+    const double mean = sum_[s] / count_[s];
+    sum_of_means_[k] += mean;
+    median_[k].add(mean);
+    low_[k].add(mean);
+    high_[k].add(mean);
+    ++runs_[k];
   }
   in_bin_ = false;
 }
@@ -132,12 +197,44 @@ Bands BandAccumulator::finish() const {
     for (std::size_t s = 0; s < signals_; ++s) {
       const std::size_t k = b * signals_ + s;
       const bool any = runs_[k] > 0;
-      out.signals[s].mean.push_back(any ? sum_of_means_[k] / runs_[k] : nan);
-      out.signals[s].min.push_back(any ? min_[k] : nan);
-      out.signals[s].max.push_back(any ? max_[k] : nan);
+      Band& band = out.signals[s];
+      band.mean.push_back(any ? sum_of_means_[k] / runs_[k] : nan);
+      band.min.push_back(any ? min_[k] : nan);
+      band.max.push_back(any ? max_[k] : nan);
+      band.median.push_back(median_[k].value());
+      band.low.push_back(low_[k].value());
+      band.high.push_back(high_[k].value());
     }
   }
   return out;
+}
+
+BinMeans::BinMeans(std::size_t signals, TimeBins bins) : bins_(bins), sum_(signals), count_(signals) {
+  out_.values.resize(signals);
+}
+
+void BinMeans::add(double t, const double* values) {
+  const std::size_t bin = bins_.index(t);
+  if (in_bin_ && bin != bin_) flush();
+  if (!in_bin_) {
+    bin_ = bin;
+    in_bin_ = true;
+    std::fill(sum_.begin(), sum_.end(), 0.0);
+    std::fill(count_.begin(), count_.end(), 0);
+  }
+  for (std::size_t s = 0; s < sum_.size(); ++s)
+    if (!std::isnan(values[s])) sum_[s] += values[s], ++count_[s];
+}
+
+void BinMeans::flush() {
+  out_.t.push_back(bins_.centre(bin_));
+  for (std::size_t s = 0; s < sum_.size(); ++s) out_.values[s].push_back(count_[s] ? sum_[s] / count_[s] : nan);
+  in_bin_ = false;
+}
+
+Decimated BinMeans::finish() {
+  if (in_bin_) flush();
+  return std::move(out_);
 }
 
 }  // namespace gnc::report

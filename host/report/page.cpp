@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <optional>
 #include <set>
 
 #include "report/assets.hpp"
@@ -28,7 +29,17 @@ namespace {
 
 std::string number(double v) { return std::isnan(v) ? "-" : fmt::format("{:.4g}", v); }
 
-bool completed(const ReportRun& run) { return run.status == "completed"; }
+bool completed(const ReportRun& run) { return run.status == run::outcome_id(run::Outcome::completed); }
+
+// A status in the words of run/outcome.hpp (whichever of its id or label the run recorded).
+std::string status_label(const std::string& status) {
+  const std::optional<run::Outcome> o = run::outcome_from_text(status);
+  return o ? std::string(run::outcome_label(*o)) : status;
+}
+
+std::string percent(std::size_t count, std::size_t runs) {
+  return runs ? fmt::format("{:.0f} %", 100.0 * double(count) / double(runs)) : "-";
+}
 
 // "scenario X · status completed · seed 1" for one run; counts and seeds for a comparison.
 std::string meta_line(const ReportInput& input) {
@@ -39,86 +50,94 @@ std::string meta_line(const ReportInput& input) {
   if (runs.size() == 1) {
     const ReportRun& run = runs.front();
     parts.push_back(fmt::format("status <b class=\"status-{}\">{}</b>{}", completed(run) ? "ok" : "failed",
-                                escape_html(run.status), run.message.empty() ? "" : ": " + escape_html(run.message)));
+                                escape_html(status_label(run.status)),
+                                run.message.empty() ? "" : ": " + escape_html(run.message)));
     parts.push_back(fmt::format("seed {}", run.seed));
   } else if (!runs.empty()) {
     std::vector<std::string> variants;
     std::set<uint64_t> seeds;
+    std::array<std::size_t, run::outcome_count> outcomes{};
     for (const ReportRun& run : runs) {
       if (std::find(variants.begin(), variants.end(), run.variant) == variants.end()) variants.push_back(run.variant);
       seeds.insert(run.seed);
+      if (const auto o = run::outcome_from_text(run.status)) ++outcomes[std::size_t(*o)];
     }
     const bool contiguous = *seeds.rbegin() - *seeds.begin() + 1 == seeds.size();
     const std::string seed_text = seeds.size() == 1 ? fmt::format("seed {}", *seeds.begin())
                                   : contiguous      ? fmt::format("seeds {}-{}", *seeds.begin(), *seeds.rbegin())
                                                     : fmt::format("{} seeds", seeds.size());
-    const auto failed = std::count_if(runs.begin(), runs.end(), [](const ReportRun& r) { return !completed(r); });
     parts.push_back(fmt::format("{} variant{} x {}", variants.size(), variants.size() == 1 ? "" : "s", seed_text));
-    parts.push_back(fmt::format("{} runs, <b class=\"status-{}\">{} failed</b>", runs.size(),
-                                failed ? "failed" : "ok", failed));
+    // Every outcome some run had, in the vocabulary's order: "20 runs: 2 completed, 18 crashed".
+    std::vector<std::string> ended;
+    for (std::size_t i = 0; i < run::outcome_count; ++i)
+      if (outcomes[i])
+        ended.push_back(fmt::format("<b class=\"status-{}\">{} {}</b>", i == 0 ? "ok" : "failed", outcomes[i],
+                                    run::outcome_words[i].label));
+    parts.push_back(fmt::format("{} runs: {}", runs.size(), fmt::join(ended, ", ")));
   }
   std::string line;
   for (const std::string& p : parts) line += (line.empty() ? "" : " &middot; ") + p;
   return line;
 }
 
-// The rows with the best value in column `c` (several on a tie); none when every row has the
-// same value, as gnclab compare's printed table does.
-std::set<std::size_t> best_rows(const MetricsTable& table, std::size_t c) {
-  std::set<std::size_t> best;
-  const Better better = table.columns[c].better;
-  if (table.rows.size() < 2 || better == Better::none) return best;
-  double best_value = std::numeric_limits<double>::quiet_NaN();
-  std::size_t numbers = 0;
-  for (std::size_t r = 0; r < table.rows.size(); ++r) {
-    const double v = c < table.rows[r].cells.size() ? table.rows[r].cells[c].mean : best_value;
-    if (!std::isfinite(v)) continue;
-    ++numbers;
-    if (best.empty() || (better == Better::lower ? v < best_value : v > best_value)) {
-      best = {r};
-      best_value = v;
-    } else if (v == best_value) {
-      best.insert(r);
-    }
-  }
-  if (best.size() == numbers) best.clear();
-  return best;
+// A cell's text: a single run's value ("never" where its -1 means so, as gnclab run prints
+// it), or the statistics with the runs they are taken over.
+std::string cell_text(const MetricCell& cell, std::size_t runs) {
+  if (runs <= 1 && cell.count <= 1 && std::isnan(cell.median)) return cell.never ? "never" : number(cell.mean);
+  std::string text = number(cell.median);
+  if (std::isfinite(cell.median_low) || std::isfinite(cell.median_high))
+    text += fmt::format(" <small>[{}, {}]</small>", number(cell.median_low), number(cell.median_high));
+  if (std::isfinite(cell.mean))
+    text += fmt::format("<br><small>mean {} &plusmn; {}</small>", number(cell.mean), number(cell.std));
+  if (!std::isnan(cell.worst)) text += fmt::format("<br><small>worst {}</small>", number(cell.worst));
+  return text + fmt::format("<br><small class=\"over\">n {}/{}</small>", cell.count, runs);
 }
 
-// One row per metric and one column per run or variant: tens of metrics read down a page.
+// One row per metric and one column per run or variant: tens of metrics read down a page. A
+// comparison opens with how its runs ended: the success rate, then each other outcome's count.
 std::string metrics_table(const MetricsTable& table) {
   if (table.columns.empty() || table.rows.empty()) return "<p>No metrics (no metrics.json).</p>\n";
   std::string out = "<table class=\"metrics\">\n<thead><tr><th>metric</th><th>unit</th>";
-  for (const MetricsRow& row : table.rows) out += fmt::format("<th>{}</th>", escape_html(row.label));
+  for (const MetricsRow& row : table.rows)
+    out += row.ranked || table.best_rule.empty()
+               ? fmt::format("<th>{}</th>", escape_html(row.label))
+               : fmt::format("<th class=\"unranked\" title=\"not every run completed: never marked best\">{}!</th>",
+                             escape_html(row.label));
   out += "</tr></thead>\n<tbody>\n";
   const bool statistics = std::any_of(table.rows.begin(), table.rows.end(), [](const MetricsRow& r) { return r.runs > 1; });
-  const bool failures = std::any_of(table.rows.begin(), table.rows.end(), [](const MetricsRow& r) { return r.failed > 0; });
   if (statistics) {
-    out += "<tr data-metric=\"runs\"><th>runs</th><td></td>";
-    for (const MetricsRow& row : table.rows) out += fmt::format("<td>{}</td>", row.runs);
+    out += "<tr data-metric=\"success\"><th>success</th><td>runs</td>";
+    for (const MetricsRow& row : table.rows) {
+      const std::size_t ok = row.outcomes[0];
+      out += fmt::format("<td{}>{}/{} <small>{}</small></td>", ok < row.runs ? " class=\"bad\"" : "", ok, row.runs,
+                         percent(ok, row.runs));
+    }
     out += "</tr>\n";
-  }
-  if (statistics || failures) {
-    out += "<tr data-metric=\"failed\"><th>failed</th><td></td>";
-    for (const MetricsRow& row : table.rows)
-      out += fmt::format("<td{}>{}</td>", row.failed ? " class=\"bad\"" : "", row.failed);
-    out += "</tr>\n";
+    for (std::size_t i = 1; i < run::outcome_count; ++i) {
+      const bool any = std::any_of(table.rows.begin(), table.rows.end(), [&](const MetricsRow& r) { return r.outcomes[i] > 0; });
+      if (!any && run::Outcome(i) != run::Outcome::crashed) continue;
+      const run::OutcomeWords& w = run::outcome_words[i];
+      out += fmt::format("<tr data-metric=\"{}\"><th title=\"{}\">{}</th><td>runs</td>", w.id, w.meaning, w.label);
+      for (const MetricsRow& row : table.rows)
+        out += fmt::format("<td{}>{}/{}</td>", row.outcomes[i] ? " class=\"bad\"" : "", row.outcomes[i], row.runs);
+      out += "</tr>\n";
+    }
   }
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
     const MetricColumn& column = table.columns[c];
-    const std::set<std::size_t> best = best_rows(table, c);
     out += fmt::format("<tr data-metric=\"{0}\"><th>{0}</th><td>{1}</td>", escape_html(column.name),
                        escape_html(column.unit));
-    for (std::size_t r = 0; r < table.rows.size(); ++r) {
-      const MetricCell cell = c < table.rows[r].cells.size() ? table.rows[r].cells[c] : MetricCell{};
-      std::string text = number(cell.mean);
-      if (std::isfinite(cell.std)) text += fmt::format(" <small>&plusmn; {}</small>", number(cell.std));
-      if (std::isfinite(cell.worst)) text += fmt::format("<br><small>worst {}</small>", number(cell.worst));
-      out += fmt::format("<td{}>{}</td>", best.count(r) ? " class=\"best\" title=\"best\"" : "", text);
+    for (const MetricsRow& row : table.rows) {
+      const MetricCell cell = c < row.cells.size() ? row.cells[c] : MetricCell{};
+      out += fmt::format("<td{}>{}</td>", cell.best ? " class=\"best\" title=\"best\"" : "", cell_text(cell, row.runs));
     }
     out += "</tr>\n";
   }
-  return out + "</tbody>\n</table>\n";
+  out += "</tbody>\n</table>\n";
+  if (!table.best_rule.empty())
+    out += fmt::format("<p class=\"hint\">Shaded: {} n: the runs a statistic is taken over, of the "
+                       "variant's runs.</p>\n", escape_html(table.best_rule));
+  return out;
 }
 
 std::string failed_runs(const std::vector<ReportRun>& runs) {
@@ -127,8 +146,8 @@ std::string failed_runs(const std::vector<ReportRun>& runs) {
   for (const ReportRun& run : runs)
     if (!completed(run))
       out += fmt::format("<li>{} seed {}: <b>{}</b>{}</li>\n", escape_html(run.variant), run.seed,
-                         escape_html(run.status), run.message.empty() ? "" : ": " + escape_html(run.message));
-  return out.empty() ? "" : "<h3>Failed runs</h3>\n<ul class=\"failures\">\n" + out + "</ul>\n";
+                         escape_html(status_label(run.status)), run.message.empty() ? "" : ": " + escape_html(run.message));
+  return out.empty() ? "" : "<h3>Runs that did not complete</h3>\n<ul class=\"failures\">\n" + out + "</ul>\n";
 }
 
 std::string chart_sections(const Layout& layout) {

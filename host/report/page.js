@@ -18,45 +18,145 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
   const style = (kind, g) => ({
     stroke: shared(kind) ? kindColour[kind] : palette[g % palette.length], dash: kindDash[kind], width: 1.5,
   });
-  const label = (s, group) => shared(s.kind) ? s.label : `${group.name} ${s.label}`;
+  // Long variant names would make every legend as wide as the page: the charts then say V1,
+  // V2, ... and one table above them gives the full names.
+  const shortNames = groups.length > 1 && groups.some(g => g.name.length > 12);
+  const groupName = g => shortNames ? `V${g + 1}` : groups[g].name;
+  const label = (s, group, g) => shared(s.kind) ? s.label : `${groupName(g)} ${s.label}`;
   const drawn = (s, g) => s.kind !== "reference" || g === 0;
   // With several runs per group the band shows the spread; for reference and estimate the
   // mean alone keeps the chart readable.
   const banded = kind => kind !== "reference" && kind !== "estimate";
-  const values = d => report.band ? d.mean : d;
+  // Monte Carlo: the median over every run (with its 10-90 % band and a few runs' own traces).
+  const values = d => report.band ? d.median : d;
+  const traceStyle = g => ({class: "trace", stroke: palette[g % palette.length] + "40", width: 0.6, spanGaps: true});
   // Four significant digits at any magnitude (uPlot's default rounds 0.0004 N m to 0).
   const number = v => v == null ? "--" : v === 0 ? "0" : Math.abs(v) < 1e-3 || Math.abs(v) >= 1e6
       ? v.toExponential(2) : String(+v.toPrecision(4));
   const ticks = (u, splits) => splits.map(number);
 
+  // An axis as wide as its widest tick label (in the axis's own font) plus the tick and gap:
+  // a fixed size clipped "-1.00e-6" to "1.00e-6".
+  const labelWidth = (u, axis, values) => {
+    u.ctx.font = axis.font[0];
+    return Math.max(0, ...(values || []).map(v => u.ctx.measureText(String(v)).width)) / devicePixelRatio;
+  };
+  const axisSize = (u, values, i, cycle) => {
+    const axis = u.axes[i];
+    if (cycle > 1) return axis._size;  // uPlot asks again after re-ticking: settle
+    return Math.ceil(axis.ticks.size + axis.gap + labelWidth(u, axis, values) + 2);
+  };
+
+  // The smallest span a quantity's axis shows: an all-zero series or float noise of 1e-12
+  // draws as the flat line it is, not as a signal autoscaled to fill the chart.
+  const minimumSpan = {"m": 0.05, "m/s": 0.05, "deg": 0.5, "deg/s": 1, "N": 0.05, "N m": 0.001, "s": 0.1};
+  const spanned = (lo, hi, span) => {
+    if (lo == null || hi == null || !isFinite(lo) || !isFinite(hi)) return [-span / 2, span / 2];
+    const width = hi - lo;
+    if (width < span) return [(lo + hi) / 2 - span / 2, (lo + hi) / 2 + span / 2];
+    return [lo - 0.05 * width, hi + 0.05 * width];
+  };
+  const extent = arrays => {
+    let lo = Infinity, hi = -Infinity;
+    for (const a of arrays) for (const v of a || []) if (v != null) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+    return lo <= hi ? [lo, hi] : null;
+  };
+  // Robust limits: a group whose curves reach beyond the others' extent by more than twice that
+  // extent (a diverged variant) is left off the scale, and named in the title, so the others
+  // stay readable. Nothing is left off when every group would be.
+  const offScale = perGroup => {
+    const known = perGroup.filter(e => e.extent);
+    const out = known.filter(e => {
+      const others = extent(known.filter(o => o !== e).map(o => o.extent));
+      if (!others) return false;
+      const room = 2 * Math.max(others[1] - others[0], 1e-9);
+      return e.extent[0] < others[0] - room || e.extent[1] > others[1] + room;
+    });
+    return out.length < known.length ? out : [];
+  };
+
+  // What the browser test reads (uPlot draws on a canvas): per axis its size, its widest tick
+  // label's measured width, the room the label has, and which way its scale grows on screen.
+  function recordAxes(u, el) {
+    u.axes.forEach((axis, i) => {
+      if (!axis.show) return;
+      const scale = u.scales[axis.scale], horizontal = axis.side % 2 === 0;
+      const a = u.valToPos(scale.min, axis.scale), b = u.valToPos(scale.max, axis.scale);
+      const d = el.dataset, n = `axis${i}`;
+      d[`${n}Size`] = String(axis._size);
+      d[`${n}LabelWidth`] = labelWidth(u, axis, axis._values).toFixed(1);
+      // A y axis's labels are right-aligned against the tick: they have the size less tick and gap.
+      d[`${n}LabelRoom`] = String(horizontal ? axis._size : axis._size - axis.ticks.size - axis.gap);
+      d[`${n}Grows`] = horizontal ? (b > a ? "right" : "left") : (b < a ? "up" : "down");
+      d[`${n}Min`] = String(scale.min);
+      d[`${n}Max`] = String(scale.max);
+    });
+    // The values drawn (non-null), over every series: a chart without data shows 0.
+    let points = 0;
+    u.data.forEach((d, i) => {
+      if (!d || (i === 0 && u.mode !== 2)) return;
+      for (const v of (u.mode === 2 ? d[1] : d) || []) if (v != null) points++;
+    });
+    el.dataset.points = String(points);
+    el.dataset.plotWidth = String(u.bbox.width / devicePixelRatio);
+    el.dataset.plotHeight = String(u.bbox.height / devicePixelRatio);
+  }
+
   function timeChart(el, chart) {
     const series = [{label: "t [s]", value: (u, v) => number(v)}], tables = [], bands = [], edges = {};
+    const perGroup = [], references = [];
     groups.forEach((group, g) => {
-      const table = [group.t];
+      const table = [group.t], mine = [], medians = [];
       for (const s of chart.series) {
         const d = group.data[s.signal];
         if (!d || !drawn(s, g)) continue;
         const st = style(s.kind, g);
         table.push(values(d));
-        series.push({label: label(s, group), value: (u, v) => number(v), ...st});
+        series.push({label: label(s, group, g), value: (u, v) => number(v), ...st});
+        (s.kind === "reference" ? references : mine).push(values(d));
+        if (report.band && banded(s.kind)) mine.push(d.low, d.high);
         if (!report.band || !banded(s.kind)) continue;
-        const mean = series.length - 1, edge = {class: "band-edge", stroke: st.stroke + "55", width: 0.5};
-        table.push(d.max, d.min);
-        series.push({label: "max", ...edge}, {label: "min", ...edge});
-        bands.push({series: [mean + 1, mean + 2], fill: st.stroke + "2a"});
-        edges[mean] = [mean + 1, mean + 2];
+        const median = series.length - 1, edge = {class: "band-edge", stroke: st.stroke + "55", width: 0.5};
+        table.push(d.high, d.low);
+        series.push({label: "90 %", ...edge}, {label: "10 %", ...edge});
+        bands.push({series: [median + 1, median + 2], fill: st.stroke + "2a"});
+        edges[median] = [median + 1, median + 2];
+        medians.push([s, median]);
       }
       if (table.length > 1) tables.push(table);
+      // A few runs as they flew, thin, under the median; hidden with it from the legend.
+      for (const trace of group.traces || []) {
+        const own = [trace.t];
+        for (const [s, median] of medians) {
+          if (!trace.data[s.signal]) continue;
+          own.push(trace.data[s.signal]);
+          series.push({label: `${groupName(g)} seed ${trace.seed}`, value: (u, v) => number(v), ...traceStyle(g)});
+          edges[median].push(series.length - 1);
+        }
+        if (own.length > 1) tables.push(own);
+      }
+      perGroup.push({g, extent: extent(mine)});
     });
+    const span = minimumSpan[chart.unit] ?? 1e-6;
+    const off = offScale(perGroup);
+    const kept = extent([...perGroup.filter(e => !off.includes(e) && e.extent).map(e => e.extent),
+                         ...references.map(r => extent([r])).filter(e => e)]);
+    // Off-scale groups aside, the data's own extent (what uPlot passes) decides.
+    const yRange = (u, lo, hi) => off.length && kept ? spanned(kept[0], kept[1], span) : spanned(lo, hi, span);
+    let title = `${chart.title} [${chart.unit}]`.replace(" []", "");
+    if (off.length) {
+      title += ` (off scale: ${off.map(e => groupName(e.g)).join(", ")})`;
+      el.dataset.offScale = off.map(e => groups[e.g].name).join(",");
+    }
     new uPlot({
-      width: el.clientWidth, height: 240, title: `${chart.title} [${chart.unit}]`.replace(" []", ""),
-      scales: {x: {time: false}}, series, bands,
-      axes: [{label: "t [s]", labelSize: 20}, {size: 60, values: ticks}],
+      width: el.clientWidth, height: 240, title,
+      scales: {x: {time: false}, y: {range: yRange}}, series, bands,
+      axes: [{label: "t [s]", labelSize: 20}, {size: axisSize, values: ticks}],
       cursor: {sync: {key: "time"}},
       // Hiding a mean through the legend hides its band too.
       hooks: {setSeries: [(u, i, opts) => {
         if (opts.show != null) for (const e of edges[i] || []) u.setSeries(e, {show: opts.show});
-      }]},
+      }], draw: [u => recordAxes(u, el)]},
     }, tables.length === 1 ? tables[0] : uPlot.join(tables), el);
   }
 
@@ -82,7 +182,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     ctx.save();
     ctx.fillStyle = "#000";
     ctx.font = `${11 * r}px sans-serif`;
-    const placed = [];
+    const placed = [], marks = [];
     for (let mark = 0, j = 0; mark <= end; mark += step) {
       while (j < t.length && (t[j] < mark || xs[j] == null || ys[j] == null)) j++;
       if (j === t.length) break;
@@ -92,39 +192,79 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       placed.push([px, py]);
       ctx.fillRect(px - 2 * r, py - 2 * r, 4 * r, 4 * r);
       ctx.fillText(`${mark} s`, px + 4 * r, py - 4 * r);
+      // Where each mark landed, in CSS pixels of the plot box, for the browser test.
+      marks.push([mark, +((px - u.bbox.left) / r).toFixed(1), +((py - u.bbox.top) / r).toFixed(1)]);
     }
     ctx.restore();
+    u.root.parentElement.dataset.timeMarks = JSON.stringify(marks);
   }
 
+  // Seen from above with z down: north (x) up, east (y) to the right of it, and the same metres
+  // per pixel both ways (the mirror image, x to the right and y up, is the view from below).
   function xyChart(el, chart) {
     const series = [{}], data = [null];
-    let lo = [Infinity, Infinity], hi = [-Infinity, -Infinity], labelled = null;
+    let lo = [Infinity, Infinity], hi = [-Infinity, -Infinity], labelled = null;  // [east, north]
+    const add = (xy, t, s, props) => {
+      xy.forEach((v, a) => v.forEach(x => {
+        if (x != null) { lo[a] = Math.min(lo[a], x); hi[a] = Math.max(hi[a], x); }
+      }));
+      if (!labelled && s.kind === "truth") labelled = [...xy, t];
+      data.push(xy);
+      series.push({...props, paths: polyline, points: {show: false},
+                   facets: [{scale: "x", auto: true}, {scale: "y", auto: true}]});
+    };
     groups.forEach((group, g) => {
       for (const s of chart.series) {
-        const dx = group.data[s.signal], dy = group.data[s.signal_y];
-        if (!dx || !dy || !drawn(s, g)) continue;
-        const xy = [values(dx), values(dy)];
-        xy.forEach((v, a) => v.forEach(x => {
-          if (x != null) { lo[a] = Math.min(lo[a], x); hi[a] = Math.max(hi[a], x); }
-        }));
-        if (!labelled && s.kind === "truth") labelled = [...xy, group.t];
-        data.push(xy);
-        series.push({label: label(s, group), ...style(s.kind, g), paths: polyline, points: {show: false},
-                     facets: [{scale: "x", auto: true}, {scale: "y", auto: true}]});
+        const north = group.data[s.signal], east = group.data[s.signal_y];
+        if (!north || !east || !drawn(s, g)) continue;
+        // Monte Carlo: the runs' own paths; a median of positions is a path nobody flew.
+        if (report.band && banded(s.kind)) {
+          for (const trace of group.traces || []) {
+            const n = trace.data[s.signal], e = trace.data[s.signal_y];
+            if (n && e) add([e, n], trace.t, s, {label: `${groupName(g)} seed ${trace.seed}`, ...traceStyle(g), width: 1});
+          }
+          continue;
+        }
+        add([values(east), values(north)], group.t, s, {label: label(s, group, g), ...style(s.kind, g)});
       }
     });
-    // The same metres per pixel on both axes (the chart is square), until the user zooms.
-    const half = 0.55 * Math.max(hi[0] - lo[0], hi[1] - lo[1], 0.2);
-    const square = a => [(lo[a] + hi[a]) / 2 - half, (lo[a] + hi[a]) / 2 + half];
-    const range = a => (u, min, max) => min === lo[a] && max === hi[a] ? square(a) : [min, max];
+    // The data's extent with a margin, widened on one axis so that a metre is as many pixels
+    // across as up; the plot box is what is left of the square after the axes.
+    const equal = (u, a) => {
+      const w = u.bbox.width || 1, h = u.bbox.height || 1;
+      const perPixel = Math.max(1.1 * (hi[0] - lo[0]) / w, 1.1 * (hi[1] - lo[1]) / h, 0.2 / Math.min(w, h));
+      const half = perPixel * (a === 0 ? w : h) / 2, mid = (lo[a] + hi[a]) / 2;
+      return [mid - half, mid + half];
+    };
     const size = Math.min(el.parentElement.clientWidth, 560);
     new uPlot({
       mode: 2, width: size, height: size, title: chart.title, series, legend: {live: false},
-      scales: {x: {time: false, range: range(0)}, y: {range: range(1)}},
-      axes: [{label: "x [m]", labelSize: 20, values: ticks},
-             {label: "y [m]", labelSize: 20, size: 60, values: ticks}],
-      hooks: {draw: [u => labelled && timeLabels(u, ...labelled)]},
+      scales: {x: {time: false, range: u => equal(u, 0)}, y: {range: u => equal(u, 1)}},
+      axes: [{label: "east: y [m]", labelSize: 20, values: ticks},
+             {label: "north: x [m]", labelSize: 20, size: axisSize, values: ticks}],
+      hooks: {
+        draw: [u => labelled && timeLabels(u, ...labelled), u => recordAxes(u, el)],
+        // The first ranges were taken before the axes had their sizes: once more, with the
+        // plot box known.
+        ready: [u => u.batch(() => { u.setScale("x", {min: null, max: null}); u.setScale("y", {min: null, max: null}); })],
+      },
     }, data, el);
+    el.dataset.horizontal = "east";
+    el.dataset.vertical = "north";
+  }
+
+  // The full names behind V1, V2, ...: one table above the charts, in the curves' colours.
+  if (shortNames) {
+    const table = document.createElement("table");
+    table.className = "legend";
+    table.id = "variant-legend";
+    table.innerHTML = "<thead><tr><th></th><th>variant</th><th>runs</th></tr></thead><tbody>" +
+      groups.map((group, g) => `<tr><td><span class="swatch" style="background:${palette[g % palette.length]}">` +
+        `</span> V${g + 1}</td><td></td><td>${group.runs}</td></tr>`).join("") + "</tbody>";
+    // The names go in as text, never as markup.
+    table.querySelectorAll("tbody tr").forEach((tr, g) => { tr.children[1].textContent = groups[g].name; });
+    const first = document.querySelector("section.charts");
+    if (first) first.parentNode.insertBefore(table, first);
   }
 
   let rendered = 0;

@@ -18,6 +18,7 @@
 #include "common/json_reader.hpp"
 #include "report/layout.hpp"
 #include "report/page.hpp"
+#include "run/metrics.hpp"
 
 namespace gnc::report {
 
@@ -125,7 +126,23 @@ struct GroupData {
   std::vector<double> t;
   std::vector<std::vector<double>> lines;  // one run per group: [signal][point]
   std::vector<Band> bands;                 // otherwise: [signal]
+  std::vector<std::pair<uint64_t, Decimated>> traces;  // and a few runs' own curves, by seed
 };
+
+// Monte Carlo: at most this many runs drawn as thin traces over all groups (the median and
+// percentiles take every run), each at this many points: the page stays small at 10^5 runs.
+constexpr std::size_t trace_budget = 50, trace_bins = 250;
+
+// Which runs of a group are drawn as traces: `count` spread evenly over the group's runs in
+// their order (a compare's: by seed), the first and the last included. Deterministic.
+std::vector<std::size_t> traced_runs(std::size_t runs, std::size_t count) {
+  std::vector<std::size_t> picked;
+  if (runs == 0 || count == 0) return picked;
+  if (count >= runs) count = runs;
+  for (std::size_t i = 0; i < count; ++i)
+    picked.push_back(count == 1 ? 0 : (i * (runs - 1) + (count - 1) / 2) / (count - 1));
+  return picked;
+}
 
 GroupData line_data(const Group& group, const std::vector<SignalSpec>& signals) {
   const ReportRun& run = *group.runs.front();
@@ -137,7 +154,7 @@ GroupData line_data(const Group& group, const std::vector<SignalSpec>& signals) 
       decimator.emplace(signals.size(), TimeBins(t, last_row_time(run.log_csv).value_or(t), display_bins));
     decimator->add(t, reader.values());
   }
-  GroupData data{group.name, 1, {}, {}, {}};
+  GroupData data{group.name, 1, {}, {}, {}, {}};
   if (!decimator) {
     data.lines.resize(signals.size());
     return data;
@@ -149,16 +166,27 @@ GroupData line_data(const Group& group, const std::vector<SignalSpec>& signals) 
 }
 
 // Every group on the same bins, from t = 0 to the end of the longest run, so groups line up.
-GroupData band_data(const Group& group, const std::vector<SignalSpec>& signals, const TimeBins& bins) {
+GroupData band_data(const Group& group, const std::vector<SignalSpec>& signals, const TimeBins& bins,
+                    const TimeBins& trace_grid, std::size_t traces) {
   BandAccumulator accumulator(signals.size(), bins);
-  for (const ReportRun* run : group.runs) {
+  const std::vector<std::size_t> traced = traced_runs(group.runs.size(), traces);
+  std::vector<std::pair<uint64_t, Decimated>> trace_data;
+  for (std::size_t r = 0; r < group.runs.size(); ++r) {
+    const ReportRun* run = group.runs[r];
+    const bool trace = std::find(traced.begin(), traced.end(), r) != traced.end();
+    std::optional<BinMeans> means;
+    if (trace) means.emplace(signals.size(), trace_grid);
     RunReader reader(run->log_csv, signals);
     double t = 0;
-    while (reader.next(t)) accumulator.add(t, reader.values());
+    while (reader.next(t)) {
+      accumulator.add(t, reader.values());
+      if (means) means->add(t, reader.values());
+    }
     accumulator.end_run();
+    if (means) trace_data.emplace_back(run->seed, means->finish());
   }
   Bands bands = accumulator.finish();
-  return {group.name, group.runs.size(), std::move(bands.t), {}, std::move(bands.signals)};
+  return {group.name, group.runs.size(), std::move(bands.t), {}, std::move(bands.signals), std::move(trace_data)};
 }
 
 bool any_value(const std::vector<double>& v, bool nonzero) {
@@ -218,15 +246,37 @@ std::string data_json(const Layout& layout, const std::vector<SignalSpec>& signa
         append_numbers(out, groups[g].lines[i], value_digits);
         continue;
       }
-      out += "{\"mean\":";
-      append_numbers(out, groups[g].bands[i].mean, value_digits);
-      out += ",\"min\":";
-      append_numbers(out, groups[g].bands[i].min, value_digits);
-      out += ",\"max\":";
-      append_numbers(out, groups[g].bands[i].max, value_digits);
+      // The median and the 10-90 % band over every run; the traces below show a few runs.
+      out += "{\"median\":";
+      append_numbers(out, groups[g].bands[i].median, value_digits);
+      out += ",\"low\":";
+      append_numbers(out, groups[g].bands[i].low, value_digits);
+      out += ",\"high\":";
+      append_numbers(out, groups[g].bands[i].high, value_digits);
       out += '}';
     }
-    out += "}}";
+    out += '}';
+    if (band) {
+      // Thin traces: 4 digits are a fraction of a pixel on a chart of many runs.
+      constexpr int trace_digits = 4;
+      out += ",\"traces\":[";
+      for (std::size_t k = 0; k < groups[g].traces.size(); ++k) {
+        const auto& [seed, trace] = groups[g].traces[k];
+        out += fmt::format("{}{{\"seed\":{},\"t\":", k ? "," : "", seed);
+        append_numbers(out, trace.t, time_digits);
+        out += ",\"data\":{";
+        bool first_signal = true;
+        for (std::size_t i = 0; i < signals.size(); ++i) {
+          if (!drawn.count(signals[i].key) || !any_value(trace.values[i], false)) continue;
+          out += fmt::format("{}{}:", first_signal ? "" : ",", json::quote(signals[i].key));
+          first_signal = false;
+          append_numbers(out, trace.values[i], trace_digits);
+        }
+        out += "}}";
+      }
+      out += ']';
+    }
+    out += '}';
   }
   out += "]}";
   // Inside <script>, "</" could close the element early; "<\/" reads the same in JSON.
@@ -247,7 +297,11 @@ MetricsTable table_from_runs(const std::vector<ReportRun>& runs) {
     } catch (const Error& e) {
       throw Error(fmt::format("metrics.json of '{}' seed {}: {}", run.variant, run.seed, e.what()));
     }
-    MetricsRow row{run.variant, 1, run.status == "completed" ? 0 : 1, {}};
+    MetricsRow row;
+    row.label = run.variant;
+    const std::optional<run::Outcome> outcome = run::outcome_from_text(run.status);
+    if (outcome) ++row.outcomes[std::size_t(*outcome)];
+    row.ranked = false;  // one run per column: nothing to rank
     if (runs_of_variant[run.variant] > 1) row.label += fmt::format(" seed {}", run.seed);
     for (const RunMetrics::Metric& metric : m.metrics) {
       auto it = std::find_if(table.columns.begin(), table.columns.end(),
@@ -257,6 +311,7 @@ MetricsTable table_from_runs(const std::vector<ReportRun>& runs) {
       const std::size_t column = std::size_t(it - table.columns.begin());
       row.cells.resize(std::max(row.cells.size(), column + 1));
       row.cells[column].mean = metric.value;
+      row.cells[column].never = run::never_happened({metric.name, metric.value, metric.unit});
     }
     table.rows.push_back(std::move(row));
   }
@@ -284,8 +339,9 @@ void write_report(const ReportInput& input, const fs::path& html_file) {
     double t_last = 0;
     for (const Group& g : groups)
       for (const ReportRun* run : g.runs) t_last = std::max(t_last, last_row_time(run->log_csv).value_or(0));
-    const TimeBins bins(0, t_last, display_bins);
-    for (const Group& g : groups) data.push_back(band_data(g, signals, bins));
+    const TimeBins bins(0, t_last, display_bins), trace_grid(0, t_last, trace_bins);
+    const std::size_t traces = std::max<std::size_t>(1, trace_budget / std::max<std::size_t>(groups.size(), 1));
+    for (const Group& g : groups) data.push_back(band_data(g, signals, bins, trace_grid, traces));
   } else {
     for (const Group& g : groups) data.push_back(line_data(g, signals));
   }

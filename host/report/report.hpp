@@ -3,17 +3,24 @@
 //
 // `gnclab report` passes one run; `gnclab compare` passes N variants x M seeds. Runs with the
 // same `variant` form one group, drawn in one colour. When every group has one run, each run
-// is drawn as its lines; otherwise each group is drawn as its mean over the runs with a band
-// from the smallest to the largest value any run had. Curves are decimated for display
-// (min/max preserving, about 2000 points per series); metrics are never computed here.
+// is drawn as its lines; otherwise (Monte Carlo) each group is drawn as its median over all its
+// runs with the band from the 10th to the 90th percentile (report/decimate.hpp), and at most
+// about 50 runs over all groups, spread evenly over each group's seeds, as thin traces of their
+// own (the x-y view shows only those: a median of positions is a path nobody flew). Curves are
+// decimated for display (min/max preserving, about 2000 points per series; traces 250 bin
+// averages); metrics are never computed here.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "run/outcome.hpp"
 
 namespace gnc::report {
 
@@ -22,7 +29,7 @@ struct ReportRun {
   uint64_t seed = 0;
   std::filesystem::path log_csv;  // gnclab run's log.csv; empty or missing: listed, not drawn
   std::string metrics_json;       // the run's metrics.json text; may be empty
-  std::string status = "completed";
+  std::string status = "completed";  // an id or label of run/outcome.hpp, or "unknown"
   std::string message;            // why the run ended early, if it did
 };
 
@@ -39,24 +46,30 @@ struct MetricColumn {
 
 inline constexpr double no_value = std::numeric_limits<double>::quiet_NaN();
 
-// One table cell: a single run's value (std and worst left NaN), or a variant's statistics
-// over its seeds. NaN is shown as "-" and never marked best.
+// One table cell: a single run's value (the rest left NaN), or a variant's statistics over its
+// seeds. NaN is shown as "-".
 struct MetricCell {
   double mean = no_value;
   double std = no_value;
   double worst = no_value;
+  double median = no_value, median_low = no_value, median_high = no_value;  // 95 % interval
+  std::size_t count = 0;  // statistics: the runs they are taken over, of MetricsRow::runs
+  bool best = false;      // marked best by the caller's ranking rule
+  bool never = false;     // a single run's event or settling that never happened
 };
 
 struct MetricsRow {
   std::string label;  // variant (or run) name
-  int runs = 1;
-  int failed = 0;     // crashed, shut down, timed out, plugin failure...
+  std::size_t runs = 1;
+  std::array<std::size_t, run::outcome_count> outcomes{};  // how many runs ended each way
+  bool ranked = true;  // may be marked best (every run completed)
   std::vector<MetricCell> cells;  // one per MetricsTable::columns
 };
 
 struct MetricsTable {
   std::vector<MetricColumn> columns;
   std::vector<MetricsRow> rows;
+  std::string best_rule;  // how `best` was decided, shown under the table; empty: no ranking
 };
 
 struct ReportInput {

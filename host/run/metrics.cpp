@@ -60,20 +60,28 @@ void MetricsAccumulator::add(double time_s, double period_s, const gnc_state& tr
     AxisTracker& a = axes_[i];
     const double ref = reference.pos_I_m[i], pos = truth.pos_I_m[i];
     // previous_reference_ starts at the initial position, so a first reference elsewhere
-    // counts as a step from where the vehicle starts.
-    if (std::fabs(ref - previous_reference_[i]) > 1e-6)
-      a = AxisTracker{time_s, previous_reference_[i], ref, -1, 0, a.sum_sq, a.max_abs, true};
+    // counts as a step from where the vehicle starts (a take-off is the height's first step).
+    if (std::fabs(ref - previous_reference_[i]) > 1e-6) {
+      if (a.has_step && a.done_count < max_steps) a.done[a.done_count++] = finished(a);
+      a.step = StepMetrics{time_s, previous_reference_[i], ref, 0, -1, -1};
+      a.last_outside_s = a.rise_start_s = -1;
+      a.has_step = true;
+    }
     previous_reference_[i] = ref;
     const double error = pos - ref;
     distance_sq += error * error;
     a.sum_sq += error * error * period_s;
     a.max_abs = std::max(a.max_abs, std::fabs(error));
     if (a.has_step) {
-      const double step = a.to - a.from;
+      const double step = a.step.to_m - a.step.from_m;
       const double direction = step >= 0 ? 1.0 : -1.0;
-      a.overshoot = std::max(a.overshoot, error * direction);
+      a.step.overshoot_m = std::max(a.step.overshoot_m, error * direction);
       const double band = std::max(band_fraction * std::fabs(step), min_band_m);
       if (std::fabs(error) > band) a.last_outside_s = time_s;
+      const double progress = (pos - a.step.from_m) / step;  // 0 at the start, 1 at the reference
+      if (a.rise_start_s < 0 && progress >= 0.1) a.rise_start_s = time_s;
+      if (a.step.rise_time_s < 0 && progress >= 0.9) a.step.rise_time_s = time_s - a.rise_start_s;
+      a.last_tick_s = time_s;
     }
   }
   const double distance = std::sqrt(distance_sq);
@@ -103,6 +111,17 @@ void MetricsAccumulator::add(double time_s, double period_s, const gnc_state& tr
   if (saturated) m_.time_saturated_s += period_s;
   time_ += period_s;
   last_time_s_ = time_s;
+  ++m_.flying_ticks;
+}
+
+// A step's figures once its last tick is known: settled when the last tick outside the band is
+// before the step's last tick.
+StepMetrics MetricsAccumulator::finished(const AxisTracker& a) {
+  StepMetrics s = a.step;
+  if (a.last_outside_s < 0) s.settling_time_s = 0;
+  else if (a.last_outside_s < a.last_tick_s) s.settling_time_s = a.last_outside_s - a.step.at_s;
+  else s.settling_time_s = -1;
+  return s;
 }
 
 Metrics MetricsAccumulator::finish(double flown_s, bool crashed) const {
@@ -119,35 +138,43 @@ Metrics MetricsAccumulator::finish(double flown_s, bool crashed) const {
     AxisMetrics& out = m.axis[i];
     out.rms_error_m = std::sqrt(a.sum_sq / t);
     out.max_error_m = a.max_abs;
-    out.overshoot_m = a.has_step ? a.overshoot : 0;
-    // Settled when the last tick outside the band is before the final tick.
-    if (!a.has_step) out.settling_time_s = 0;
-    else if (a.last_outside_s < 0) out.settling_time_s = 0;
-    else if (a.last_outside_s < last_time_s_) out.settling_time_s = a.last_outside_s - a.step_time_s;
-    else out.settling_time_s = -1;
+    out.steps.assign(a.done.begin(), a.done.begin() + std::ptrdiff_t(a.done_count));
+    if (!a.has_step) {
+      out.overshoot_m = 0;
+      out.settling_time_s = 0;
+      continue;
+    }
+    const StepMetrics last = finished(a);
+    if (out.steps.size() < max_steps) out.steps.push_back(last);
+    out.overshoot_m = last.overshoot_m;
+    out.rise_time_s = last.rise_time_s;
+    out.settling_time_s = last.settling_time_s;
   }
   return m;
 }
 
 std::vector<Figure> figures(const Metrics& m) {
+  // Without a flying tick nothing was measured: NaN (null, "-"), not a flattering 0.
+  const bool flew = m.flying_ticks > 0;
+  const auto measured = [flew](double value) { return flew ? value : std::nan(""); };
   std::vector<Figure> f = {
       {"flown", m.flown_s, "s"},
-      {"position_rms_error", m.position_rms_error_m, "m"},
-      {"position_max_error", m.position_max_error_m, "m"},
+      {"position_rms_error", measured(m.position_rms_error_m), "m"},
+      {"position_max_error", measured(m.position_max_error_m), "m"},
   };
   const char* axes[] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) {
     const std::string a = axes[i];
-    f.push_back({a + "_rms_error", m.axis[i].rms_error_m, "m"});
-    f.push_back({a + "_overshoot", m.axis[i].overshoot_m, "m"});
-    f.push_back({a + "_settling_time", m.axis[i].settling_time_s, "s"});
+    f.push_back({a + "_rms_error", measured(m.axis[i].rms_error_m), "m"});
+    f.push_back({a + "_overshoot", measured(m.axis[i].overshoot_m), "m"});
+    f.push_back({a + "_settling_time", measured(m.axis[i].settling_time_s), "s"});
   }
-  f.push_back({"max_roll", m.max_roll_deg, "deg"});
-  f.push_back({"max_pitch", m.max_pitch_deg, "deg"});
-  f.push_back({"max_tilt", m.max_tilt_deg, "deg"});
-  f.push_back({"thrust_rms_deviation", m.thrust_rms_deviation_N, "N"});
-  f.push_back({"moment_rms", m.moment_rms_N_m, "N m"});
-  f.push_back({"time_saturated", m.time_saturated_s, "s"});
+  f.push_back({"max_roll", measured(m.max_roll_deg), "deg"});
+  f.push_back({"max_pitch", measured(m.max_pitch_deg), "deg"});
+  f.push_back({"max_tilt", measured(m.max_tilt_deg), "deg"});
+  f.push_back({"thrust_rms_deviation", measured(m.thrust_rms_deviation_N), "N"});
+  f.push_back({"moment_rms", measured(m.moment_rms_N_m), "N m"});
+  f.push_back({"time_saturated", measured(m.time_saturated_s), "s"});
   f.push_back({"crashed", m.crashed ? 1.0 : 0.0, ""});
   f.push_back({"recovery_count", double(m.recovery_count), ""});
   f.push_back({"recovery_entered", m.recovery_entered_s, "s"});
@@ -158,14 +185,26 @@ std::vector<Figure> figures(const Metrics& m) {
   for (int i = 0; i < 12; ++i) {
     if (!(m.estimated_fields & (1u << i))) continue;
     const double scale = i >= 3 && (i < 6 || i >= 9) ? deg_per_rad : 1.0;
-    f.push_back({fmt::format("est_rms_error_{}", fields[i]), m.estimation_rms_error[i] * scale, units[i]});
-    f.push_back({fmt::format("est_max_error_{}", fields[i]), m.estimation_max_error[i] * scale, units[i]});
+    f.push_back({fmt::format("est_rms_error_{}", fields[i]), measured(m.estimation_rms_error[i] * scale), units[i]});
+    f.push_back({fmt::format("est_max_error_{}", fields[i]), measured(m.estimation_max_error[i] * scale), units[i]});
   }
+  // Every step of every axis, numbered from 1 in time order (z_step_1: the take-off), after the
+  // figures above so that their order stays what it was.
+  for (int i = 0; i < 3; ++i)
+    for (std::size_t k = 0; k < m.axis[i].steps.size(); ++k) {
+      const StepMetrics& s = m.axis[i].steps[k];
+      const std::string p = fmt::format("{}_step_{}_", axes[i], k + 1);
+      f.push_back({p + "at", s.at_s, "s"});
+      f.push_back({p + "size", s.to_m - s.from_m, "m"});
+      f.push_back({p + "overshoot", s.overshoot_m, "m"});
+      f.push_back({p + "rise_time", s.rise_time_s, "s"});
+      f.push_back({p + "settling_time", s.settling_time_s, "s"});
+    }
   return f;
 }
 
 bool never_happened(const Figure& figure) {
-  return figure.value < 0 && (figure.name.ends_with("_settling_time") ||
+  return figure.value < 0 && (figure.name.ends_with("_settling_time") || figure.name.ends_with("_rise_time") ||
                               figure.name == "recovery_entered" || figure.name == "shutdown");
 }
 

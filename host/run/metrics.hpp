@@ -11,18 +11,32 @@
 
 namespace gnc::run {
 
-// Step-response figures of one position axis, measured from its last reference change (or
-// from t = 0 when the first reference differs from the initial position).
+// One reference step on one position axis: from a reference change until the next (or the end).
+// Bands and fractions are of the step's size |to - from|.
+struct StepMetrics {
+  double at_s = 0;              // when the reference changed
+  double from_m = 0, to_m = 0;  // the reference before and after (the first: from the start)
+  double overshoot_m = 0;       // beyond the new reference, in the direction of the step
+  double rise_time_s = -1;      // from 10 % to 90 % of the step; -1 if 90 % was never reached
+  double settling_time_s = -1;  // from the step until the error stays inside the band (5 % of
+                                // the step, at least 2 cm) to the step's end; -1 if never
+};
+
+// Step-response figures of one position axis, the step figures of its last reference change
+// (or of t = 0 when the first reference differs from the initial position).
 struct AxisMetrics {
   double rms_error_m = 0;
   double max_error_m = 0;
-  double overshoot_m = 0;       // beyond the new reference, in the direction of the step
-  double settling_time_s = -1;  // time from the step until the error stays inside the band
-                                // (5 % of the step, at least 2 cm); -1 if never settled
+  double overshoot_m = 0;       // of the last step
+  double rise_time_s = -1;      // of the last step
+  double settling_time_s = -1;  // of the last step; 0 without a step
+  std::vector<StepMetrics> steps;  // every step in time order, the first max_steps of them
 };
+inline constexpr std::size_t max_steps = 32;  // per axis; a reference that moves every tick is no step train
 
 struct Metrics {
   double flown_s = 0;
+  uint32_t flying_ticks = 0;  // ticks after calibration; none: the flight figures are NaN
   double position_rms_error_m = 0;  // 3-D distance to the reference
   double position_max_error_m = 0;
   std::array<AxisMetrics, 3> axis{};  // x, y, z
@@ -65,11 +79,16 @@ class MetricsAccumulator {
 
  private:
   struct AxisTracker {
-    double step_time_s = 0, from = 0, to = 0;
+    StepMetrics step;
     double last_outside_s = -1;  // last tick outside the band, -1 = none since the step
-    double overshoot = 0, sum_sq = 0, max_abs = 0;
+    double last_tick_s = 0;      // the step's last tick so far
+    double rise_start_s = -1;    // first tick past 10 % of the step
+    double sum_sq = 0, max_abs = 0;
     bool has_step = false;
+    std::array<StepMetrics, max_steps> done{};  // the steps before this one (no allocation)
+    std::size_t done_count = 0;
   };
+  static StepMetrics finished(const AxisTracker& a);
   std::array<AxisTracker, 3> axes_{};
   std::array<double, 3> previous_reference_{};
   const sim::Vehicle& vehicle_;

@@ -10,6 +10,7 @@
 
 #include "common/error.hpp"
 #include "run/flight_computer.hpp"
+#include "run/outcome.hpp"
 #include "sim/actuators.hpp"
 #include "sim/environment.hpp"
 #include "sim/ground.hpp"
@@ -21,15 +22,8 @@
 
 namespace gnc::run {
 
-const char* status_name(RunStatus status) {
-  switch (status) {
-    case RunStatus::completed: return "completed";
-    case RunStatus::crashed: return "crashed";
-    case RunStatus::plugin_failed: return "plugin failed";
-    case RunStatus::non_finite: return "non-finite value";
-  }
-  return "?";
-}
+// The words of run/outcome.hpp, whose first four outcomes are these statuses in this order.
+const char* status_name(RunStatus status) { return outcome_label(Outcome(int(status))).data(); }
 
 namespace {
 
@@ -296,6 +290,11 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   result.end_time_s = t;
   result.metrics = metrics.finish(t, result.status == RunStatus::crashed);
   result.plugin_warnings = computer.warnings();
+  if (result.metrics.flying_ticks == 0) {  // said, not reported as a perfect flight of zeros
+    const std::string what = "no flying tick: the run ended before the calibration did; its flight metrics are empty";
+    result.plugin_warnings.push_back(what);
+    if (result.message.empty()) result.message = what;
+  }
   return result;
 }
 

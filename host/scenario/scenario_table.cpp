@@ -224,6 +224,24 @@ FlightComputer read_flight_computer(const Section& section, double duration_s) {
   return flight;
 }
 
+// A run that ends while the flight computer calibrates never flies: its error metrics would all
+// read 0 and a compare would rank it best. Reported at calibration_s where the scenario sets
+// it, at duration_s where the default applies.
+void check_calibration_fits(const Section& top, const Scenario& scenario) {
+  const double calibration_s = scenario.flight.calibration_s, duration_s = scenario.simulation.duration_s;
+  if (calibration_s < duration_s) return;
+  const std::string what = fmt::format(
+      "the flight computer calibrates for {} s and the run lasts {} s, so it would never fly; make "
+      "simulation.duration_s longer than flight_computer.calibration_s",
+      calibration_s, duration_s);
+  const std::optional<Section> flight = top.subtable("flight_computer");
+  if (const toml::node* node = flight ? flight->find("calibration_s") : nullptr)
+    top.reader().fail(node->source(), flight->key_path("calibration_s"), what);
+  const Section simulation = *top.subtable("simulation");
+  top.reader().fail(simulation.find("duration_s")->source(), simulation.key_path("duration_s"),
+                    what + " (calibration_s is 5 s unless [flight_computer] sets it)");
+}
+
 Output read_output(const Section& section) {
   section.check_keys({"log", "log_decimation"}, "unknown key");
   Output output;
@@ -458,6 +476,7 @@ Scenario scenario_from_table(const toml::table& table, const fs::path& file, std
     scenario.recovery_controller = read_plugin_slot(*section, GNC_KIND_CONTROLLER, registry);
   scenario.faults =
       read_faults(top, scenario.simulation.duration_s, scenario.environment.wind.drag_coeff_N_s_m);
+  check_calibration_fits(top, scenario);
   scenario.warnings = check_navigation_chain(scenario.navigation, scenario.simulation.feedback);
   return scenario;
 }

@@ -48,6 +48,10 @@ cli_error(plugin_produces_nan 3 "t = 1\\.0+ s: controller 'test\\.nan_after_1s' 
           ENV "GNC_PLUGIN_PATH=${fixtures}/faulty" COMMAND run ${t}/nan.toml -o "${CMAKE_CURRENT_BINARY_DIR}/out/nan")
 cli_error(fault_on_motor_5 1 "fault_motor_5\\.toml:15:9: fault\\[0\\]\\.motor: .*5" COMMAND check ${t}/fault_motor_5.toml)
 cli_error(fault_after_the_end 1 "fault_after_end\\.toml:16:11: fault\\[0\\]\\.start_s: .*after the run ends" COMMAND check ${t}/fault_after_end.toml)
+cli_error(calibration_longer_than_run 1 "calibration_longer_than_run\\.toml:9:17: flight_computer\\.calibration_s: .*never fly"
+          COMMAND check ${t}/calibration_longer_than_run.toml)
+cli_error(default_calibration_longer_than_run 1 "default_calibration_longer_than_run\\.toml:6:14: simulation\\.duration_s: .*never fly.*5 s unless"
+          COMMAND run ${t}/default_calibration_longer_than_run.toml -o "${CMAKE_CURRENT_BINARY_DIR}/out/calibration")
 cli_error(gust_without_drag 1 "gust_without_drag\\.toml:15:8: fault\\[0\\]\\.type: a wind gust moves the vehicle only through drag.*drag_coeff_N_s_m"
           COMMAND check ${t}/gust_without_drag.toml)
 cli_error(bench_motor_5 1 "bench_motor_5\\.csv:4: motor 5 is not 1, 2, 3 or 4" COMMAND bench fit ${t}/bench_motor_5.csv)

@@ -8,6 +8,7 @@ import csv
 import glob
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -200,8 +201,8 @@ def isolates_segfault_hang_and_nan():
             fail(f"{v} seed {x['seed']}: its log ends at t = {last_t} s, not just before 1 s")
     with open(f"{folder}/summary.json") as f:
         variants = {v["name"]: v for v in json.load(f)["variants"]}
-    if (variants["good"]["completed"], variants["segfault"]["signalled"], variants["hang"]["timed_out"],
-            variants["nan"]["failed"]) != (2, 2, 2, 2):
+    if (variants["good"]["outcomes"]["completed"], variants["segfault"]["outcomes"]["signal"],
+            variants["hang"]["outcomes"]["timeout"], variants["nan"]["outcomes"]["non_finite"]) != (2, 2, 2, 2):
         fail(f"summary.json counts are wrong: {variants}")
     if variants["good"]["figures"]["position_rms_error"]["mean"] is None:
         fail("summary.json has no statistics for the good variant")
@@ -264,7 +265,7 @@ def interrupted_compare_summarises_what_flew():
                 fail(f"{case}: a run not flown has no metrics.json saying so")
         with open(f"{folder}/summary.json") as f:
             variants = {v["name"]: v for v in json.load(f)["variants"]}
-        if (variants["good"]["completed"], variants["hang"]["interrupted"]) != (3, 3):
+        if (variants["good"]["outcomes"]["completed"], variants["hang"]["outcomes"]["interrupted"]) != (3, 3):
             fail(f"{case}: summary.json counts are wrong: {variants}")
         if variants["good"]["figures"]["position_rms_error"]["mean"] is None:
             fail(f"{case}: summary.json has no statistics for the runs that completed")
@@ -298,15 +299,70 @@ def run_flies_one_compare_run_alone():
         fail(f"gnclab check on a scenario with variants: exit {r.returncode}\n{r.stdout}\n{r.stderr}")
 
 
+def check_honest_summary(folder):
+    """The summary's counts are the runs' own outcomes (runs.csv), every statistic says over how
+    many runs it is taken, and no variant with a run that did not complete is marked best, in
+    summary.json, summary.md or report.html."""
+    outcomes = {}
+    for x in rows(folder):
+        outcomes.setdefault(x["variant"], []).append(x["outcome"])
+    with open(f"{folder}/summary.json") as f:
+        summary = json.load(f)
+    vocabulary = [o["id"] for o in summary["outcomes"]]
+    failed = set()
+    for v in summary["variants"]:
+        ran = outcomes[v["name"]]
+        counted = {o: ran.count(o) for o in vocabulary}
+        if v["outcomes"] != counted or v["runs"] != len(ran):
+            fail(f"{folder}: {v['name']}: summary counts {v['outcomes']}, runs.csv {counted}")
+        if abs(v["success_rate"] - counted["completed"] / len(ran)) > 1e-12:
+            fail(f"{folder}: {v['name']}: success rate {v['success_rate']}, runs.csv {counted}")
+        if v["ranked"] != (counted["completed"] == len(ran)):
+            fail(f"{folder}: {v['name']}: ranked {v['ranked']} with outcomes {counted}")
+        for name, s in v["figures"].items():
+            if s["runs"] != len(ran) or s["count"] > counted["completed"]:
+                fail(f"{folder}: {v['name']} {name}: over {s['count']} of {s['runs']} runs, runs.csv {counted}")
+            if s["best"] and not v["ranked"]:
+                fail(f"{folder}: {v['name']} has a run that did not complete and is best on {name}")
+        if not v["ranked"]:
+            failed.add(v["name"])
+    with open(f"{folder}/summary.md") as f:
+        md = [line.split("|")[1:-1] for line in f if line.startswith("| ")]
+    header = next(r for r in md if r[0].strip() == "figure")
+    for r in md[md.index(header) + 1:]:
+        for title, cell in zip(header, r):
+            if "**" in cell and title.split()[0].rstrip("!") in failed:
+                fail(f"{folder}/summary.md: {title.strip()} is bold on {r[0].strip()}")
+    with open(f"{folder}/report.html") as f:
+        report = f.read()
+    heads = re.findall(r"<th(?: class=\"unranked\"[^>]*)?>([^<]*)</th>", report.split("</thead>")[0])[2:]
+    for row in re.findall(r'<tr data-metric="([^"]*)">(.*?)</tr>', report):
+        cells = re.findall(r"<td([^>]*)>", row[1])[1:]  # after the unit
+        for head, cell in zip(heads, cells):
+            if 'class="best"' in cell and head.rstrip("!") in failed:
+                fail(f"{folder}/report.html: {head} is shaded best on {row[0]}")
+    success = re.search(r'<tr data-metric="success">(.*?)</tr>', report)
+    if not success:
+        fail(f"{folder}/report.html has no success row")
+    for v in summary["variants"]:
+        if f"{v['outcomes']['completed']}/{v['runs']}" not in success.group(1):
+            fail(f"{folder}/report.html: the success row lacks {v['name']}'s {v['outcomes']['completed']}/{v['runs']}")
+    return failed
+
+
 def shipped_scenarios_run():
+    """Each shipped compare with few seeds: it runs, and its summaries are honest about failures.
+    The failures themselves are not pinned (the plant changes): the test counts the runs' own."""
     files = sorted(glob.glob("scenarios/compare/*.toml"))
     if not files:
         fail("no scenarios in scenarios/compare")
     for f in files:
         name = os.path.splitext(os.path.basename(f))[0]
-        r = subprocess.run([GNCLAB, "compare", f, "--seeds", "2", "-o", f"{OUT}/{name}"], capture_output=True, text=True)
+        r = subprocess.run([GNCLAB, "compare", f, "--seeds", "3", "-o", f"{OUT}/{name}"], capture_output=True, text=True)
         if r.returncode not in (0, 3) or "wrote" not in r.stdout:
             fail(f"{f}: exit {r.returncode}\n{r.stdout}\n{r.stderr}")
+        failed = check_honest_summary(f"{OUT}/{name}")
+        print(f"{f}: variants with failed runs: {sorted(failed) or 'none'}")
 
 
 if __name__ == "__main__":

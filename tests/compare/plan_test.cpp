@@ -20,6 +20,8 @@ preset = "thesis-quad"
 [simulation]
 duration_s = 1.0
 seed = 11
+[flight_computer]
+calibration_s = 0.0
 [guidance]
 plugin = "gnclab.go_to_point"
 [controller]
@@ -95,11 +97,11 @@ name = "wrong"
 [variant.controller]
 gains_rol = [1.0, 0.0, 0.1]
 )");
-  // base has 10 lines: the override's key is on line 14, column 1.
-  const std::string at_override = "variant 'wrong': " + file.string() + ":14:1: controller.gains_rol: unknown parameter";
+  // base has 12 lines: the override's key is on line 16, column 1.
+  const std::string at_override = "variant 'wrong': " + file.string() + ":16:1: controller.gains_rol: unknown parameter";
   CHECK_THROWS_WITH_AS(load({file}), doctest::Contains(at_override.c_str()), gnc::Error);
   const fs::path range = write("bad_value.toml", std::string(base) + "[[variant]]\nname = 'w'\n[variant.simulation]\nduration_s = -1\n");
-  const std::string at_value = range.string() + ":14:14: simulation.duration_s";
+  const std::string at_value = range.string() + ":16:14: simulation.duration_s";
   CHECK_THROWS_WITH_AS(load({range}), doctest::Contains(at_value.c_str()), gnc::Error);
 }
 

@@ -22,7 +22,7 @@ set_target_properties(fixture_unresolved PROPERTIES PREFIX "" OUTPUT_NAME unreso
 add_custom_target(test_fixtures DEPENDS fixture_wrong_abi fixture_not_a_plugin duplicate_one
   duplicate_two faulty fixture_unresolved)
 
-gnc_add_test(test_host SOURCES registry_test.cpp simulation_test.cpp csv_log_test.cpp
+gnc_add_test(test_host SOURCES registry_test.cpp simulation_test.cpp csv_log_test.cpp metrics_test.cpp
   LIBS gnclab_run gnclab_scenario gnclab_plugin_host)
 add_dependencies(test_host test_fixtures gnc_guidance gnc_controllers gnc_estimators)
 target_compile_definitions(test_host PRIVATE

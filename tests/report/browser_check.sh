@@ -3,7 +3,8 @@
 # Flies the demo, writes its report, opens the report in headless Chromium and checks what a
 # person would see: every chart drawn (page.js marks <body data-charts-rendered="N">), a row
 # for every metric, nothing on the console (an uncaught error or console.error shows there),
-# and a screenshot, OUT_DIR/report.png, to look at.
+# the charts' axes and the x-y view (check_charts.py), and a screenshot, OUT_DIR/report.png,
+# to look at.
 set -euo pipefail
 gnclab=$1 out=$2
 chromium=$(command -v chromium) || { echo "FAIL: chromium not found: run third_party/setup.sh"; exit 1; }
@@ -30,7 +31,7 @@ grep -q "data-charts-rendered=\"$charts\"" "$out/dom.html" ||
 for id in position_x position_y position_height trajectory_xy velocity_vx velocity_vy velocity_climb \
           attitude_roll attitude_pitch attitude_yaw rate_p rate_q rate_r control_thrust \
           control_tau_psi motor_1 motor_4 debug_guidance_waypoint_index; do
-  grep -q "id=\"chart-$id\"><div class=\"uplot" "$out/dom.html" || fail "chart $id not drawn"
+  grep -qE "id=\"chart-$id\"[^>]*><div class=\"uplot" "$out/dom.html" || fail "chart $id not drawn"
 done
 if grep -E ':CONSOLE|Uncaught' "$out/console.log"; then fail "the page wrote to the console (above)"; fi
 metrics=$(grep -o '"[a-z_]*": {"value"' "$out/run/metrics.json" | cut -d'"' -f2)
@@ -39,4 +40,9 @@ for m in $metrics; do
   grep -q "<tr data-metric=\"$m\">" "$out/dom.html" || fail "no table row for metric $m"
 done
 head -c 8 "$out/report.png" | grep -q PNG || fail "no screenshot: $(tail -3 "$out/screenshot.log")"
+# What the canvas shows, from the data-* attributes page.js records: no tick label wider than
+# its axis leaves room for, data on every chart, and the x-y view seen from above with z down:
+# north up, east right, a metre as long across as up, and the demo's square (north, then east)
+# drawn turning right where the log says the vehicle was.
+python3 "$(dirname "$0")/check_charts.py" "$out/dom.html" "$out/run/log.csv" || fail "the charts are drawn wrong (above)"
 echo "ok: $charts charts drawn, $(wc -w <<<"$metrics") metric rows, no console output; screenshot $out/report.png"

@@ -92,6 +92,31 @@ TEST_CASE("report: a Monte Carlo band is the mean over runs with the min and max
   CHECK(b[0].max[0] == 6);
   CHECK(b[0].mean[7] == doctest::Approx(1.5));  // only the two runs still flying
   CHECK(b[0].max[7] == 2);
+  // Median and percentiles 10 and 90 of {1, 2, 6}, interpolated between order statistics.
+  CHECK(b[0].median[0] == 2);
+  CHECK(b[0].low[0] == doctest::Approx(1.2));   // rank 0.2: 1 + 0.2 (2 - 1)
+  CHECK(b[0].high[0] == doctest::Approx(5.2));  // rank 1.8: 2 + 0.8 (6 - 2)
+  CHECK(b[0].median[7] == doctest::Approx(1.5));
+}
+
+TEST_CASE("report: a stream quantile is exact up to five values and close after, in constant memory") {
+  StreamQuantile median(0.5), p10(0.1), p90(0.9);
+  CHECK(std::isnan(median.value()));
+  for (const double v : {5.0, 1.0, 3.0}) median.add(v);
+  CHECK(median.value() == 3);
+  // 10^4 values spread evenly over [0, 1) in a scrambled order (a fixed multiplicative hash):
+  // the estimates land within 0.01 of the true quantiles (the P2 paper reports errors of this
+  // order for smooth distributions).
+  StreamQuantile m(0.5);
+  for (uint64_t i = 0; i < 10000; ++i) {
+    const double v = double((i * 7919) % 10000) / 10000.0;
+    m.add(v);
+    p10.add(v);
+    p90.add(v);
+  }
+  CHECK(std::fabs(m.value() - 0.5) < 0.01);
+  CHECK(std::fabs(p10.value() - 0.1) < 0.01);
+  CHECK(std::fabs(p90.value() - 0.9) < 0.01);
 }
 
 TEST_CASE("report: a band over fewer rows than bins leaves out the empty bins") {

@@ -74,7 +74,25 @@ TEST_CASE("report: an estimate that is zero throughout gives no estimate curve a
   CHECK(contains(html, "No metrics"));
 }
 
-TEST_CASE("report: variants over seeds are drawn as bands and the best value per metric is marked") {
+namespace {
+
+// A variant's statistics cell: median, its interval, mean, std, worst, over `count` runs.
+MetricCell statistics(double median, double mean, double std, double worst, std::size_t count, bool best = false) {
+  MetricCell c;
+  c.median = median;
+  c.median_low = median - 0.01;
+  c.median_high = median + 0.01;
+  c.mean = mean;
+  c.std = std;
+  c.worst = worst;
+  c.count = count;
+  c.best = best;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("report: Monte Carlo groups are drawn as the median, a 10-90 % band and per-seed traces") {
   const auto dir = scratch("page_compare");
   std::vector<ReportRun> runs;
   for (const std::string variant : {"pid", "lqr"}) {
@@ -86,24 +104,66 @@ TEST_CASE("report: variants over seeds are drawn as bands and the best value per
                       "hit the ground"});
     }
   }
-  MetricsTable table{{{"position_rms_error", "m", Better::lower}, {"flown", "s", Better::higher},
-                      {"time_saturated", "s", Better::lower}},
-                     {{"pid", 3, 0, {{0.30, 0.02, 0.33}, {3, 0, 3}, {0, 0, 0}}},
-                      {"lqr", 3, 1, {{0.20, 0.05, 0.28}, {2.5, 0.7, 1.5}, {0, 0, 0}}}}};
-  write_report({"compare", "Hover", "", runs, table}, dir / "report.html");
+  write_report({"compare", "Hover", "", runs, {}}, dir / "report.html");
   const std::string html = read_text(dir / "report.html");
 
   CHECK(contains(html, "{\"band\":true"));
   CHECK(contains(html, "\"name\":\"pid\",\"runs\":3"));
   CHECK(contains(html, "\"name\":\"lqr\",\"runs\":3"));
-  CHECK(contains(html, "\"x\":{\"mean\":["));
-  CHECK(contains(html, "2 variants x seeds 1-3 &middot; 6 runs, <b class=\"status-failed\">1 failed</b>"));
+  // The statistics over every run, per signal...
+  CHECK(contains(html, "\"x\":{\"median\":["));
+  CHECK(contains(html, ",\"low\":["));
+  CHECK(contains(html, ",\"high\":["));
+  CHECK(!contains(html, "\"mean\":["));  // ...not the mean, a path no vehicle flew
+  // ...and each of the three seeds (within the budget of 50) as its own trace.
+  for (int seed = 1; seed <= 3; ++seed) CHECK(contains(html, fmt::format("{{\"seed\":{},\"t\":[", seed)));
+  // x = 0.2 t + offset: seed 2 of pid is 0.02 above 0.2 t; its first trace bin (250 bins over
+  // 2.99 s: 0.012 s, rows t = 0 and 0.01) averages x = 0.001 + 0.02.
+  CHECK(contains(html, "{\"seed\":2,\"t\":[0.00598,"));
+  CHECK(contains(html, "\"x\":[0.021,"));
+  CHECK(contains(html, "2 variants x seeds 1-3 &middot; 6 runs: <b class=\"status-ok\">5 completed</b>, "
+                       "<b class=\"status-failed\">1 crashed</b>"));
   CHECK(contains(html, "<li>lqr seed 3: <b>crashed</b>: hit the ground</li>"));
-  CHECK(contains(html, "<tr data-metric=\"runs\"><th>runs</th><td></td><td>3</td><td>3</td></tr>"));
-  // Lower RMS error is better (lqr); longer flown is better (pid).
-  CHECK(std::regex_search(html, std::regex("data-metric=\"position_rms_error\">.*<td>0\\.3 .*<td class=\"best\"[^>]*>0\\.2 <small>&plusmn; 0\\.05</small><br><small>worst 0\\.28</small></td>")));
-  CHECK(std::regex_search(html, std::regex("data-metric=\"flown\">.*<td class=\"best\"[^>]*>3 .*<td>2\\.5 ")));
-  CHECK(std::regex_search(html, std::regex("data-metric=\"time_saturated\">.*<td>0 .*<td>0 ")));  // a tie: no best
+}
+
+TEST_CASE("report: a compare's table says how the runs ended and over how many runs each figure is") {
+  const auto dir = scratch("page_compare_table");
+  write_log(dir / "log.csv", 50, [](const std::string& c, double t) { return hover(c, t, true, 0); });
+  MetricsTable table;
+  table.columns = {{"position_rms_error", "m", Better::lower}, {"flown", "s", Better::higher}};
+  MetricsRow pid{"pid", 20, {}, true, {statistics(0.30, 0.31, 0.02, 0.33, 20, true), statistics(60, 60, 0, 60, 20)}};
+  pid.outcomes[std::size_t(gnc::run::Outcome::completed)] = 20;
+  MetricsRow lqr{"omega_c_2.43", 20, {}, false, {statistics(0.1, 0.2, 0.05, 0.28, 2), statistics(1.5, 2, 0.7, 1.5, 2)}};
+  lqr.outcomes[std::size_t(gnc::run::Outcome::completed)] = 2;
+  lqr.outcomes[std::size_t(gnc::run::Outcome::crashed)] = 18;
+  table.rows = {pid, lqr};
+  table.best_rule = "the stated rule";
+  write_report({"compare", "Hover", "", {{"pid", 1, dir / "log.csv", "", "completed", ""},
+                                         {"omega_c_2.43", 1, dir / "log.csv", "", "crashed", ""}}, table},
+               dir / "report.html");
+  const std::string html = read_text(dir / "report.html");
+  // The success rate first, then the crashes as a figure of their own: 18/20.
+  CHECK(contains(html, "<tr data-metric=\"success\"><th>success</th><td>runs</td><td>20/20 <small>100 %</small></td>"
+                       "<td class=\"bad\">2/20 <small>10 %</small></td></tr>"));
+  CHECK(contains(html, ">crashed</th><td>runs</td><td>0/20</td><td class=\"bad\">18/20</td></tr>"));
+  // A variant with failed runs is marked in its heading and never shaded best.
+  CHECK(contains(html, "<th class=\"unranked\""));
+  CHECK(contains(html, ">omega_c_2.43!</th>"));
+  CHECK(std::regex_search(html, std::regex("data-metric=\"position_rms_error\"><th>position_rms_error</th><td>m</td>"
+                                           "<td class=\"best\"[^>]*>0\\.3 .*n 20/20</small></td><td>0\\.1 .*n 2/20</small></td>")));
+  CHECK(contains(html, "Shaded: the stated rule"));
+}
+
+TEST_CASE("report: a single run's table says never where gnclab run does, not -1") {
+  const auto dir = scratch("page_never");
+  write_log(dir / "log.csv", 50, [](const std::string& c, double t) { return hover(c, t, true, 0); });
+  const std::string metrics = R"({"status": "completed", "metrics": {"z_settling_time": {"value": -1, "unit": "s"},
+    "recovery_entered": {"value": -1, "unit": "s"}, "x_overshoot": {"value": -1, "unit": "m"}}})";
+  write_report({"r", "", "", {{"run", 1, dir / "log.csv", metrics, "completed", ""}}, {}}, dir / "report.html");
+  const std::string html = read_text(dir / "report.html");
+  CHECK(contains(html, "<th>z_settling_time</th><td>s</td><td>never</td>"));
+  CHECK(contains(html, "<th>recovery_entered</th><td>s</td><td>never</td>"));
+  CHECK(contains(html, "<th>x_overshoot</th><td>m</td><td>-1</td>"));  // a number, not an event
 }
 
 TEST_CASE("report: an output that cannot be written is one clear error") {
