@@ -87,10 +87,12 @@ std::string cell_text(const MetricCell& cell, std::size_t runs) {
   std::string text = number(cell.median);
   if (std::isfinite(cell.median_low) || std::isfinite(cell.median_high))
     text += fmt::format(" <small>[{}, {}]</small>", number(cell.median_low), number(cell.median_high));
-  if (std::isfinite(cell.mean))
-    text += fmt::format("<br><small>mean {} &plusmn; {}</small>", number(cell.mean), number(cell.std));
-  if (!std::isnan(cell.worst)) text += fmt::format("<br><small>worst {}</small>", number(cell.worst));
-  return text + fmt::format("<br><small class=\"over\">n {}/{}</small>", cell.count, runs);
+  // One small line under the median: mean ± std, worst, and over how many of the runs.
+  std::vector<std::string> more;
+  if (std::isfinite(cell.mean)) more.push_back(fmt::format("mean {} &plusmn; {}", number(cell.mean), number(cell.std)));
+  if (!std::isnan(cell.worst)) more.push_back(fmt::format("worst {}", number(cell.worst)));
+  more.push_back(fmt::format("<span class=\"over\">n {}/{}</span>", cell.count, runs));
+  return text + fmt::format("<br><small>{}</small>", fmt::join(more, " &middot; "));
 }
 
 // One row per metric and one column per run or variant: tens of metrics read down a page. A

@@ -43,8 +43,10 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
   };
   const axisSize = (u, values, i, cycle) => {
     const axis = u.axes[i];
-    if (cycle > 1) return axis._size;  // uPlot asks again after re-ticking: settle
-    return Math.ceil(axis.ticks.size + axis.gap + labelWidth(u, axis, values) + 2);
+    const size = Math.ceil(axis.ticks.size + axis.gap + labelWidth(u, axis, values) + 2);
+    // uPlot asks again after re-ticking with the new size: only growing keeps this converging
+    // and never narrower than the labels it finally draws.
+    return cycle > 1 ? Math.max(axis._size, size) : size;
   };
 
   // The smallest span a quantity's axis shows: an all-zero series or float noise of 1e-12
@@ -137,6 +139,9 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       }
       perGroup.push({g, extent: extent(mine)});
     });
+    // For the browser test: how many per-seed traces and percentile bands this chart holds.
+    el.dataset.traces = String(series.filter(x => x.class === "trace").length);
+    el.dataset.bands = String(bands.length);
     const span = minimumSpan[chart.unit] ?? 1e-6;
     const off = offScale(perGroup);
     const kept = extent([...perGroup.filter(e => !off.includes(e) && e.extent).map(e => e.extent),
@@ -204,10 +209,11 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
   function xyChart(el, chart) {
     const series = [{}], data = [null];
     let lo = [Infinity, Infinity], hi = [-Infinity, -Infinity], labelled = null;  // [east, north]
-    const add = (xy, t, s, props) => {
-      xy.forEach((v, a) => v.forEach(x => {
-        if (x != null) { lo[a] = Math.min(lo[a], x); hi[a] = Math.max(hi[a], x); }
-      }));
+    const perGroup = [];
+    const add = (xy, t, s, g, props) => {
+      let e = perGroup.find(p => p.g === g);
+      if (!e) perGroup.push(e = {g, paths: []});
+      e.paths.push(xy);
       if (!labelled && s.kind === "truth") labelled = [...xy, t];
       data.push(xy);
       series.push({...props, paths: polyline, points: {show: false},
@@ -217,17 +223,37 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       for (const s of chart.series) {
         const north = group.data[s.signal], east = group.data[s.signal_y];
         if (!north || !east || !drawn(s, g)) continue;
-        // Monte Carlo: the runs' own paths; a median of positions is a path nobody flew.
-        if (report.band && banded(s.kind)) {
-          for (const trace of group.traces || []) {
-            const n = trace.data[s.signal], e = trace.data[s.signal_y];
-            if (n && e) add([e, n], trace.t, s, {label: `${groupName(g)} seed ${trace.seed}`, ...traceStyle(g), width: 1});
+        if (report.band) {
+          // Monte Carlo: the runs' own paths, truth only; a median of positions is a path
+          // nobody flew.
+          if (s.kind !== "truth") {
+            if (s.kind === "reference") add([values(east), values(north)], group.t, s, -1, {label: label(s, group, g), ...style(s.kind, g)});
+            continue;
           }
+          (group.traces || []).forEach((trace, k) => {
+            const n = trace.data[s.signal], e = trace.data[s.signal_y];
+            // The group's first trace stands for it in the legend.
+            const legend = k === 0 ? {class: undefined, label: `${groupName(g)} (${group.traces.length} runs)`} : {};
+            if (n && e) add([e, n], trace.t, s, g, {label: `${groupName(g)} seed ${trace.seed}`, ...traceStyle(g), width: 1, ...legend});
+          });
           continue;
         }
-        add([values(east), values(north)], group.t, s, {label: label(s, group, g), ...style(s.kind, g)});
+        add([values(east), values(north)], group.t, s, g, {label: label(s, group, g), ...style(s.kind, g)});
       }
     });
+    // Robust limits as on the time charts: a diverged group is left off the scale and named.
+    const extents = perGroup.map(p => ({g: p.g, extent: extent(p.paths.flatMap(xy => [xy[0], xy[1]]))}));
+    const off = offScale(extents.filter(e => e.g >= 0));
+    for (const p of perGroup)
+      if (!off.some(o => o.g === p.g))
+        for (const xy of p.paths) xy.forEach((v, a) => v.forEach(x => {
+          if (x != null) { lo[a] = Math.min(lo[a], x); hi[a] = Math.max(hi[a], x); }
+        }));
+    let title = chart.title;
+    if (off.length) {
+      title += ` (off scale: ${off.map(e => groupName(e.g)).join(", ")})`;
+      el.dataset.offScale = off.map(e => groups[e.g].name).join(",");
+    }
     // The data's extent with a margin, widened on one axis so that a metre is as many pixels
     // across as up; the plot box is what is left of the square after the axes.
     const equal = (u, a) => {
@@ -238,7 +264,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     };
     const size = Math.min(el.parentElement.clientWidth, 560);
     new uPlot({
-      mode: 2, width: size, height: size, title: chart.title, series, legend: {live: false},
+      mode: 2, width: size, height: size, title, series, legend: {live: false},
       scales: {x: {time: false, range: u => equal(u, 0)}, y: {range: u => equal(u, 1)}},
       axes: [{label: "east: y [m]", labelSize: 20, values: ticks},
              {label: "north: x [m]", labelSize: 20, size: axisSize, values: ticks}],

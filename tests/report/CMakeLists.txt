@@ -23,7 +23,8 @@ report_error(usage_missing_run_dir 2 "gnclab report: missing RUN_DIR")
 add_test(NAME report.help COMMAND gnclab report --help)
 set_tests_properties(report.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab report RUN_DIR")
 
-# Needs the built-in plugins the demo flies with, and Chromium (third_party/setup.sh).
+# Needs the built-in plugins the demo and the filter compare fly with, and Chromium
+# (third_party/setup.sh). check_charts.py reads what page.js recorded of each drawn chart.
 add_test(NAME report.demo_opens_in_headless_chromium
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/browser_check.sh" $<TARGET_FILE:gnclab> "${out}/demo"
          WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")

@@ -14,14 +14,16 @@ rm -rf "$out" && mkdir -p "$out"
 
 # The flags known to work as root on a machine without network or D-Bus, and a new profile
 # for every start.
-browser() {
+browser() {  # browser URL CHROMIUM_ARGS...
+  local url=$1
+  shift
   timeout 300 "$chromium" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
     --disable-background-networking --disable-component-update --disable-sync \
     --user-data-dir="$(mktemp -d "$out/profile.XXXX")" --enable-logging=stderr --v=0 \
-    "$@" "file://$out/report.html"
+    "$@" "$url"
 }
-browser --dump-dom >"$out/dom.html" 2>"$out/console.log"
-browser --hide-scrollbars --window-size=1400,2400 --screenshot="$out/report.png" >/dev/null 2>"$out/screenshot.log"
+browser "file://$out/report.html" --dump-dom >"$out/dom.html" 2>"$out/console.log"
+browser "file://$out/report.html" --hide-scrollbars --window-size=1400,2400 --screenshot="$out/report.png" >/dev/null 2>"$out/screenshot.log"
 
 fail() { echo "FAIL: $*"; exit 1; }
 charts=$(grep -c '<div class="chart' "$out/report.html")
@@ -45,4 +47,12 @@ head -c 8 "$out/report.png" | grep -q PNG || fail "no screenshot: $(tail -3 "$ou
 # north up, east right, a metre as long across as up, and the demo's square (north, then east)
 # drawn turning right where the log says the vehicle was.
 python3 "$(dirname "$0")/check_charts.py" "$out/dom.html" "$out/run/log.csv" || fail "the charts are drawn wrong (above)"
-echo "ok: $charts charts drawn, $(wc -w <<<"$metrics") metric rows, no console output; screenshot $out/report.png"
+
+# A Monte Carlo compare with a diverging variant: the same axis checks, and every time chart
+# holds the per-seed traces and the percentile bands.
+"$gnclab" compare scenarios/compare/attitude_filter_gains.toml --seeds 3 -o "$out/compare" >"$out/compare.txt" 2>&1 ||
+  [ $? -eq 3 ] || fail "the compare failed: $(tail -3 "$out/compare.txt")"
+browser "file://$out/compare/report.html" --dump-dom >"$out/compare_dom.html" 2>"$out/compare_console.log"
+python3 "$(dirname "$0")/check_charts.py" "$out/compare_dom.html" --monte-carlo || fail "the compare's charts are drawn wrong (above)"
+if grep -E ':CONSOLE|Uncaught' "$out/compare_console.log"; then fail "the compare's page wrote to the console (above)"; fi
+echo "ok: $charts charts drawn, $(wc -w <<<"$metrics") metric rows, no console output, axes and x-y view as drawn; the compare's Monte Carlo charts too; screenshot $out/report.png"

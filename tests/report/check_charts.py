@@ -1,5 +1,9 @@
 #!/usr/bin/env python3
-"""check_charts.py DOM.html LOG.csv: checks the charts of a report as Chromium drew them.
+"""check_charts.py DOM.html [LOG.csv | --monte-carlo]: checks the charts of a report as Chromium drew them.
+
+With the one run's LOG.csv it also checks the x-y view's time marks against the log and the
+demo's right turn; with --monte-carlo (a compare over seeds) that the time charts hold the
+per-seed traces and the percentile bands.
 
 page.js records on each chart element (uPlot draws on a canvas, so the DOM holds no labels):
 data-axis<i>-size, -label-width (its widest tick label, measured in the axis font), -label-room,
@@ -39,6 +43,11 @@ def main(dom_file, log_file):
             if c[f"{axis}-grows"] in ("up", "down") and float(c[f"{axis}-label-width"]) > float(c[f"{axis}-label-room"]) + 0.5:
                 problems.append(f"{name}: {axis}'s widest tick label is {c[f'{axis}-label-width']} px, "
                                 f"its room {c[f'{axis}-label-room']} px: clipped")
+    if log_file == "--monte-carlo":
+        for name in ("position_x", "position_height", "attitude_roll"):
+            c = parser.charts.get(name, {})
+            if int(c.get("traces", "0")) == 0 or int(c.get("bands", "0")) == 0:
+                problems.append(f"{name}: {c.get('traces')} per-seed traces, {c.get('bands')} percentile bands")
     xy = parser.charts.get("trajectory_xy")
     if not xy:
         problems.append("no x-y chart")
@@ -51,6 +60,8 @@ def main(dom_file, log_file):
         north_m_px = (float(xy["axis1-max"]) - float(xy["axis1-min"])) / height
         if abs(east_m_px / north_m_px - 1) > 0.01:  # 1 %: a few pixels over the plot
             problems.append(f"x-y view: {east_m_px:.5f} m/px east, {north_m_px:.5f} m/px north: not equal aspect")
+        if log_file == "--monte-carlo":
+            return report(parser, problems)
         # Each time mark where the log's truth was at that time, mapped by the drawn scales.
         with open(log_file, newline="") as f:
             rows = [(float(r["t_s"]), float(r["x_m"]), float(r["y_m"])) for r in csv.DictReader(f)]
@@ -73,6 +84,10 @@ def main(dom_file, log_file):
             east_end = min(drawn, key=lambda d: (d[0] - 1) ** 2 + (d[1] - 1) ** 2)
             if not (corner[3] < start[3] - 50 and east_end[2] > corner[2] + 50):
                 problems.append(f"x-y view: the flight north then east is not drawn up then right: {start}, {corner}, {east_end}")
+    return report(parser, problems)
+
+
+def report(parser, problems):
     for p in problems:
         print(p)
     print(f"{len(parser.charts)} charts checked, {len(problems)} problems")

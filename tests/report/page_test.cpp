@@ -150,7 +150,7 @@ TEST_CASE("report: a compare's table says how the runs ended and over how many r
   CHECK(contains(html, "<th class=\"unranked\""));
   CHECK(contains(html, ">omega_c_2.43!</th>"));
   CHECK(std::regex_search(html, std::regex("data-metric=\"position_rms_error\"><th>position_rms_error</th><td>m</td>"
-                                           "<td class=\"best\"[^>]*>0\\.3 .*n 20/20</small></td><td>0\\.1 .*n 2/20</small></td>")));
+                                           "<td class=\"best\"[^>]*>0\\.3 .*n 20/20</span></small></td><td>0\\.1 .*n 2/20</span></small></td>")));
   CHECK(contains(html, "Shaded: the stated rule"));
 }
 
