@@ -66,12 +66,14 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
   // Robust limits: a group whose curves reach beyond the others' extent by more than twice that
   // extent (a diverged variant) is left off the scale, and named in the title, so the others
   // stay readable. Nothing is left off when every group would be.
-  const offScale = perGroup => {
+  // Within five minimum spans of the others nothing is off scale: near-flat curves (a yaw
+  // rate of 1e-3 deg/s against 0.4) are not a divergence.
+  const offScale = (perGroup, span) => {
     const known = perGroup.filter(e => e.extent);
     const out = known.filter(e => {
       const others = extent(known.filter(o => o !== e).map(o => o.extent));
       if (!others) return false;
-      const room = 2 * Math.max(others[1] - others[0], 1e-9);
+      const room = Math.max(2 * (others[1] - others[0]), 5 * span);
       return e.extent[0] < others[0] - room || e.extent[1] > others[1] + room;
     });
     return out.length < known.length ? out : [];
@@ -143,7 +145,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     el.dataset.traces = String(series.filter(x => x.class === "trace").length);
     el.dataset.bands = String(bands.length);
     const span = minimumSpan[chart.unit] ?? 1e-6;
-    const off = offScale(perGroup);
+    const off = offScale(perGroup, span);
     const kept = extent([...perGroup.filter(e => !off.includes(e) && e.extent).map(e => e.extent),
                          ...references.map(r => extent([r])).filter(e => e)]);
     // Off-scale groups aside, the data's own extent (what uPlot passes) decides.
@@ -243,7 +245,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     });
     // Robust limits as on the time charts: a diverged group is left off the scale and named.
     const extents = perGroup.map(p => ({g: p.g, extent: extent(p.paths.flatMap(xy => [xy[0], xy[1]]))}));
-    const off = offScale(extents.filter(e => e.g >= 0));
+    const off = offScale(extents.filter(e => e.g >= 0), minimumSpan.m);
     for (const p of perGroup)
       if (!off.some(o => o.g === p.g))
         for (const xy of p.paths) xy.forEach((v, a) => v.forEach(x => {

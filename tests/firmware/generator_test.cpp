@@ -82,7 +82,7 @@ grams_per_command = [401.0, 402.0, 403.0, 404.0]
 idle_command = 0.12
 weakest_max_g = 241.5
 [simulation]
-duration_s = 5.0
+duration_s = 6.0
 [guidance]
 plugin = "gnclab.go_to_point"
 [controller]

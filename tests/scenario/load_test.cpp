@@ -280,7 +280,7 @@ gravity_m_s2 = 9.80665
 max_thrust_N = 3.0
 idle_thrust_N = 0.2
 [simulation]
-duration_s = 1.0
+duration_s = 6.0
 [guidance]
 plugin = "test.waypoint"
 [controller]
