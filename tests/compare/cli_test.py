@@ -173,7 +173,7 @@ def isolates_segfault_hang_and_nan():
     folder = f"{OUT}/run"
     r = compare(f"{SCENARIOS}/isolation.toml", "--jobs", "2", "--timeout", "3", "-o", folder, expect=3)
     runs = rows(folder)
-    expected = {"good": "completed", "segfault": "signal", "hang": "timeout", "nan": "non_finite"}
+    expected = {"good": "completed", "segfault": "signal", "hang": "timeout", "nan": "non_finite", "killed": "killed"}
     if sorted((x["variant"], x["seed"]) for x in runs) != sorted((v, s) for v in expected for s in ("1", "2")):
         fail(f"runs.csv does not hold every run once: {[(x['variant'], x['seed']) for x in runs]}")
     for x in runs:
@@ -193,6 +193,10 @@ def isolates_segfault_hang_and_nan():
                 fail(f"{v}/seed_{x['seed']}/metrics.json disagrees with runs.csv")
         if v == "good" and os.path.getsize(f"{folder}/good/seed_{x['seed']}/log.csv") == 0:
             fail("a good run's log is empty")
+        if v == "killed" and "SIGKILL" not in message:
+            fail(f"the killed run's message does not name the signal: {message}")
+        if v == "killed":
+            continue  # SIGKILL cannot be caught: its log holds what was written before it
         # A crashed or stopped run keeps its log up to the moment it misbehaved (t = 1 s).
         with open(f"{folder}/{v}/seed_{x['seed']}/log.csv") as f:
             lines = [line for line in f.read().split("\n") if line]
@@ -202,7 +206,8 @@ def isolates_segfault_hang_and_nan():
     with open(f"{folder}/summary.json") as f:
         variants = {v["name"]: v for v in json.load(f)["variants"]}
     if (variants["good"]["outcomes"]["completed"], variants["segfault"]["outcomes"]["signal"],
-            variants["hang"]["outcomes"]["timeout"], variants["nan"]["outcomes"]["non_finite"]) != (2, 2, 2, 2):
+            variants["hang"]["outcomes"]["timeout"], variants["nan"]["outcomes"]["non_finite"],
+            variants["killed"]["outcomes"]["killed"]) != (2, 2, 2, 2, 2):
         fail(f"summary.json counts are wrong: {variants}")
     if variants["good"]["figures"]["position_rms_error"]["mean"] is None:
         fail("summary.json has no statistics for the good variant")
