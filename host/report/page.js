@@ -145,6 +145,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     el.dataset.traces = String(series.filter(x => x.class === "trace").length);
     el.dataset.bands = String(bands.length);
     const span = minimumSpan[chart.unit] ?? 1e-6;
+    el.dataset.minimumSpan = String(span);
     const off = offScale(perGroup, span);
     const kept = extent([...perGroup.filter(e => !off.includes(e) && e.extent).map(e => e.extent),
                          ...references.map(r => extent([r])).filter(e => e)]);

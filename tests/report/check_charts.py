@@ -7,7 +7,8 @@ per-seed traces and the percentile bands.
 
 page.js records on each chart element (uPlot draws on a canvas, so the DOM holds no labels):
 data-axis<i>-size, -label-width (its widest tick label, measured in the axis font), -label-room,
--grows (right/left/up/down), -min, -max; data-plot-width/-height; data-points; and on the x-y
+-grows (right/left/up/down), -min, -max; data-plot-width/-height; data-points; on time charts
+data-minimum-span, data-traces and data-bands; and on the x-y
 chart data-horizontal, data-vertical and data-time-marks ([t, px, py] of each time label).
 """
 import csv
@@ -43,6 +44,11 @@ def main(dom_file, log_file):
             if c[f"{axis}-grows"] in ("up", "down") and float(c[f"{axis}-label-width"]) > float(c[f"{axis}-label-room"]) + 0.5:
                 problems.append(f"{name}: {axis}'s widest tick label is {c[f'{axis}-label-width']} px, "
                                 f"its room {c[f'{axis}-label-room']} px: clipped")
+        # A flat or zero series still spans its quantity's minimum (no 1e-12 noise blown up).
+        if "minimum-span" in c and "axis1-min" in c:
+            shown = float(c["axis1-max"]) - float(c["axis1-min"])
+            if shown < float(c["minimum-span"]) * (1 - 1e-9):
+                problems.append(f"{name}: its y axis spans {shown}, less than the minimum {c['minimum-span']}")
     if log_file == "--monte-carlo":
         for name in ("position_x", "position_height", "attitude_roll"):
             c = parser.charts.get(name, {})

@@ -126,6 +126,30 @@ TEST_CASE("report: Monte Carlo groups are drawn as the median, a 10-90 % band an
   CHECK(contains(html, "<li>lqr seed 3: <b>crashed</b>: hit the ground</li>"));
 }
 
+TEST_CASE("report: at most 50 runs are drawn as traces, spread evenly over the seeds, first and last") {
+  const auto dir = scratch("page_trace_budget");
+  std::vector<ReportRun> runs;
+  for (uint64_t seed = 1; seed <= 120; ++seed) {  // two groups of 60: 25 traces each
+    const auto log = dir / fmt::format("{}.csv", seed);
+    write_log(log, 5, [&](const std::string& c, double t) { return hover(c, t, false, 0.001 * double(seed)); });
+    runs.push_back({seed <= 60 ? "a" : "b", seed, log, "", "completed", ""});
+  }
+  write_report({"many", "", "", runs, {}}, dir / "report.html");
+  const std::string html = read_text(dir / "report.html");
+  std::size_t traces = 0;
+  for (std::size_t p = 0; (p = html.find("{\"seed\":", p)) != std::string::npos; ++p) ++traces;
+  CHECK(traces == 50);
+  // Group a: 25 of seeds 1..60, every 59/24 = 2.46 seeds: 1, 3(.46), ..., 60.
+  CHECK(contains(html, "{\"seed\":1,"));
+  CHECK(contains(html, "{\"seed\":60,"));
+  CHECK(contains(html, "{\"seed\":61,"));
+  CHECK(contains(html, "{\"seed\":120,"));
+  CHECK(!contains(html, "{\"seed\":2,"));
+  // The same input, the same page: the choice is deterministic.
+  write_report({"many", "", "", runs, {}}, dir / "again.html");
+  CHECK(read_text(dir / "again.html") == html);
+}
+
 TEST_CASE("report: a compare's table says how the runs ended and over how many runs each figure is") {
   const auto dir = scratch("page_compare_table");
   write_log(dir / "log.csv", 50, [](const std::string& c, double t) { return hover(c, t, true, 0); });
