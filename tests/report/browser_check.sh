@@ -55,4 +55,15 @@ python3 "$(dirname "$0")/check_charts.py" "$out/dom.html" "$out/run/log.csv" || 
 browser "file://$out/compare/report.html" --dump-dom >"$out/compare_dom.html" 2>"$out/compare_console.log"
 python3 "$(dirname "$0")/check_charts.py" "$out/compare_dom.html" --monte-carlo || fail "the compare's charts are drawn wrong (above)"
 if grep -E ':CONSOLE|Uncaught' "$out/compare_console.log"; then fail "the compare's page wrote to the console (above)"; fi
+# Long variant names: V1, V2 on the charts and the full names once, in the legend table.
+"$gnclab" compare tests/report/scenarios/long_names.toml -o "$out/long" >"$out/long.txt" 2>&1 ||
+  fail "the long-names compare failed: $(tail -3 "$out/long.txt")"
+browser "file://$out/long/report.html" --dump-dom >"$out/long_dom.html" 2>/dev/null
+grep -q '<table class="legend" id="variant-legend">' "$out/long_dom.html" || fail "no variant legend table for long names"
+for name in cascaded_pid_with_the_thesis_gains_and_a_long_descriptive_name inner_loop_pid_with_the_thesis_gains_and_a_long_descriptive_name; do
+  [ "$(grep -o "<td>$name</td>" "$out/long_dom.html" | wc -l)" -eq 1 ] || fail "the legend table does not name $name once"
+done
+grep -q 'u-label">V2 truth<' "$out/long_dom.html" ||
+  fail "the charts' legends do not use the short labels"
+
 echo "ok: $charts charts drawn, $(wc -w <<<"$metrics") metric rows, no console output, axes and x-y view as drawn; the compare's Monte Carlo charts too; screenshot $out/report.png"
