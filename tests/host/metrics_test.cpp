@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "run/metrics.hpp"
+#include "run/simulation.hpp"
 
 using namespace gnc;
 
@@ -109,4 +110,19 @@ TEST_CASE("metrics keep the first max_steps steps of a reference that moves ever
   const run::Metrics m = metrics.finish(2, false);
   CHECK(m.axis[2].steps.size() == run::max_steps);
   CHECK(m.axis[2].steps.front().at_s == 0);
+}
+
+// The scenario loader refuses such a run (calibration_s >= duration_s); handed one anyway (a
+// plugin failing on the first tick ends the same way), the simulator says so.
+TEST_CASE("a run that ends before its calibration does says it never flew, with empty flight metrics") {
+  gnc::plugins::Registry registry;
+  registry.add_folder(GNCLAB_BUILTIN_PLUGIN_DIR);
+  gnc::scenario::Scenario sc =
+      gnc::scenario::load_scenario(std::filesystem::path(GNCLAB_SOURCE_DIR) / "scenarios/demo/hover_waypoints.toml", registry);
+  REQUIRE(sc.flight.calibration_s == 5.0);  // the demo calibrates for the thesis's 5 s
+  sc.simulation.duration_s = 3.0;           // over while it calibrates
+  const run::RunResult result = run::simulate(sc, nullptr);
+  CHECK(result.metrics.flying_ticks == 0);
+  CHECK(result.message.find("no flying tick") != std::string::npos);
+  CHECK(std::isnan(figure(run::figures(result.metrics), "position_rms_error").value));
 }
