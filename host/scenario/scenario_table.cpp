@@ -239,7 +239,8 @@ void check_calibration_fits(const Section& top, const Scenario& scenario) {
     top.reader().fail(node->source(), flight->key_path("calibration_s"), what);
   const Section simulation = *top.subtable("simulation");
   top.reader().fail(simulation.find("duration_s")->source(), simulation.key_path("duration_s"),
-                    what + " (calibration_s is 5 s unless [flight_computer] sets it)");
+                    fmt::format("{} (calibration_s is {} s unless [flight_computer] sets it)", what,
+                                FlightComputer{}.calibration_s));
 }
 
 Output read_output(const Section& section) {
