@@ -267,6 +267,7 @@ std::array<double, 2> median_interval(std::vector<double> values) {
   const std::size_t n = values.size();
   if (n == 0) return {nan, nan};
   std::sort(values.begin(), values.end());
+  if (values.front() == values.back()) return {values.front(), values.front()};  // every resample alike
   // Each resample draws n indices into the sorted values; its median is found by counting the
   // draws per index (O(n), no sort), so 10^5 runs stay cheap.
   SplitMix64 random(bootstrap_seed);  // monte_carlo.hpp: the same numbers everywhere
