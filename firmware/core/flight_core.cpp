@@ -27,7 +27,7 @@ bool finite(const gnc_command& c) {
 
 FlightCore::FlightCore(const gnc_vehicle& vehicle, const FlightConfig& config,
                        const FlightSlots& slots)
-    : mixer_(vehicle),
+    : mixer_(vehicle, config.motor_yaw_sign),
       config_(config),
       slots_(slots),
       calibration_(vehicle.gravity_m_s2),

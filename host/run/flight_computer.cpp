@@ -12,7 +12,7 @@ namespace gnc::run {
 flight::FlightConfig flight_config(const scenario::Scenario& sc) {
   constexpr double rad_per_deg = std::numbers::pi / 180;
   const scenario::Supervisor& s = sc.flight.supervisor;
-  return {float(sc.flight.rate_hz),
+  flight::FlightConfig config{float(sc.flight.rate_hz),
           sc.actuators.saturation,
           sc.simulation.feedback == scenario::Feedback::truth,
           float(sc.flight.calibration_s),
@@ -20,6 +20,8 @@ flight::FlightConfig flight_config(const scenario::Scenario& sc) {
           {s.linear_range_restriction, float(s.recovery_deg * rad_per_deg),
            float(s.resume_deg * rad_per_deg), float(s.shutdown_deg * rad_per_deg),
            float(s.resume_rate_deg_s * rad_per_deg)}};
+  for (int i = 0; i < 4; ++i) config.motor_yaw_sign[i] = float(sc.known_vehicle().yaw_sign(i));
+  return config;
 }
 
 namespace {

@@ -51,9 +51,28 @@ Eigen::Matrix3d inertia(const Section& section, const toml::node& node) {
   return matrix;
 }
 
+// spin = ["ccw", "cw", "ccw", "cw"]: each motor's direction seen from above, M1..M4.
+std::array<sim::Spin, 4> spins(const Section& section, const toml::node& node) {
+  const std::string key = section.key_path("spin");
+  const auto* array = node.as_array();
+  if (!array || array->size() != 4)
+    section.reader().fail(node.source(), key,
+                          fmt::format("expected 4 directions seen from above, one per motor "
+                                      "(e.g. [\"ccw\", \"cw\", \"ccw\", \"cw\"]), got {}",
+                                      describe(node)));
+  std::array<sim::Spin, 4> spin;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const std::string element = fmt::format("{}[{}]", key, i);
+    spin[i] = section.reader().as_choice(*array->get(i), element, {"cw", "ccw"}) == "cw"
+                  ? sim::Spin::cw
+                  : sim::Spin::ccw;
+  }
+  return spin;
+}
+
 const std::vector<std::string> keys = {
     "preset",      "mass_kg",      "inertia_kg_m2", "arm_x_m",      "arm_y_m",
-    "yaw_coeff_m", "gravity_m_s2", "max_thrust_N",  "idle_thrust_N", "esc"};
+    "yaw_coeff_m", "gravity_m_s2", "max_thrust_N",  "idle_thrust_N", "spin", "esc"};
 
 }  // namespace
 
@@ -71,6 +90,11 @@ sim::Vehicle read_vehicle(const Section& section) {
         section.missing(key, fmt::format("give {} or start from a preset (preset = "
                                          "\"thesis-quad\" or \"rolling-spider\")",
                                          key));
+    // No default: a guessed direction would flip the sign of yaw for a real airframe.
+    if (!section.find("spin"))
+      section.missing("spin", "give each motor's spin seen from above, M1..M4, e.g. spin = "
+                              "[\"ccw\", \"cw\", \"ccw\", \"cw\"] (the presets' spins, which "
+                              "reproduce the thesis's yaw equation); check your props");
   }
   vehicle.mass_kg = section.number("mass_kg", positive).value_or(vehicle.mass_kg);
   if (const toml::node* node = section.find("inertia_kg_m2"))
@@ -82,6 +106,7 @@ sim::Vehicle read_vehicle(const Section& section) {
   vehicle.max_thrust_N = per_motor(section, "max_thrust_N", positive, vehicle.max_thrust_N);
   vehicle.idle_thrust_N =
       section.number("idle_thrust_N", non_negative).value_or(vehicle.idle_thrust_N);
+  if (const toml::node* node = section.find("spin")) vehicle.spin = spins(section, *node);
 
   // Saturation clips each motor to [idle, max]: an empty interval cannot be flown.
   const double weakest_N = *std::min_element(vehicle.max_thrust_N.begin(),

@@ -11,7 +11,10 @@ Wrench wrench_from_motors(const Vehicle& v, const std::array<double, 4>& t) {
                         v.arm_x_m[3] * t[3],
                     v.arm_y_m[0] * t[0] + v.arm_y_m[1] * t[1] - v.arm_y_m[2] * t[2] -
                         v.arm_y_m[3] * t[3],
-                    v.yaw_coeff_m * (t[0] - t[1] + t[2] - t[3])};
+                    // each rotor's reaction torque (vehicle.hpp); with the thesis's spins exactly
+                    // c (T1 - T2 + T3 - T4), its (4.22): s t is exact for s = +-1
+                    v.yaw_coeff_m * (v.yaw_sign(0) * t[0] + v.yaw_sign(1) * t[1] +
+                                     v.yaw_sign(2) * t[2] + v.yaw_sign(3) * t[3])};
   return w;
 }
 

@@ -8,7 +8,8 @@
 
 namespace gnc::sim {
 
-// Body wrench of the four motor thrusts: T = sum, tau = M rows 2-4 (double precision truth).
+// Body wrench of the four motor thrusts: T = sum, tau = M rows 2-4 (double precision truth), the
+// yaw row from each motor's spin (Vehicle::spin).
 Wrench wrench_from_motors(const Vehicle& vehicle, const std::array<double, 4>& thrust_N);
 
 // First-order motor lag, T_dot = (T_cmd - T) / tau, advanced exactly for a held command.

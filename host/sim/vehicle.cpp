@@ -38,6 +38,7 @@ Vehicle thesis_quad() {
   // at full throttle; 225 gf is about a 56 % command, inside the 0-60 % span of the linear fits.
   v.max_thrust_N.fill(0.225 * 1000.0 * gram_force_N);
   v.idle_thrust_N = thesis_idle_thrust_N();
+  v.spin = thesis_equation_spin;  // reproduces the thesis's (4.22); check the real props' spin
   return v;
 }
 
@@ -55,6 +56,7 @@ Vehicle rolling_spider() {
   v.gravity_m_s2 = 9.81;
   v.max_thrust_N.fill(0.30);  // thrust-to-weight about 1.9, typical of toy-class micro quads
   v.idle_thrust_N = 0.0;
+  v.spin = thesis_equation_spin;  // the thesis's (4.22), as for the thesis quad
   return v;
 }
 

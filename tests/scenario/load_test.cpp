@@ -279,6 +279,7 @@ yaw_coeff_m = 0.012
 gravity_m_s2 = 9.80665
 max_thrust_N = 3.0
 idle_thrust_N = 0.2
+spin = ["ccw", "cw", "ccw", "cw"]
 [simulation]
 duration_s = 1.0
 [guidance]

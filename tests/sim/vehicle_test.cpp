@@ -2,6 +2,8 @@
 
 #include <doctest/doctest.h>
 
+#include "sim/actuators.hpp"
+
 using namespace gnc::sim;
 
 TEST_CASE("sim/vehicle: the thesis quad carries the digest's figures") {
@@ -59,4 +61,30 @@ TEST_CASE("sim/vehicle: to_abi copies every field as float with a row-major iner
   CHECK(abi.gravity_m_s2 == 9.81f);
   CHECK(abi.idle_thrust_N == static_cast<float>(vehicle.idle_thrust_N));
   CHECK(abi.flight_rate_hz == 119.0f);
+}
+
+TEST_CASE("sim/vehicle: the presets' spins reproduce the thesis's yaw equation (4.22) bit for bit") {
+  for (const Vehicle& vehicle : {thesis_quad(), rolling_spider()}) {
+    CAPTURE(vehicle.name);
+    CHECK(vehicle.spin == std::array<Spin, 4>{Spin::ccw, Spin::cw, Spin::ccw, Spin::cw});
+    const std::array<double, 4> thrust_N{1.37, 1.51, 1.29, 1.44};
+    const double c = vehicle.yaw_coeff_m;
+    const double equation = c * (thrust_N[0] - thrust_N[1] + thrust_N[2] - thrust_N[3]);
+    CHECK(wrench_from_motors(vehicle, thrust_N).moment_B_N_m.z() == equation);  // exactly
+  }
+}
+
+TEST_CASE("sim/vehicle: a clockwise rotor (seen from above) yaws the airframe negative, a counter-clockwise one positive") {
+  Vehicle vehicle = thesis_quad();
+  vehicle.spin = {Spin::cw, Spin::ccw, Spin::cw, Spin::ccw};  // the thesis's wording
+  // Motors 1 + 3 alone: both clockwise from above, so the airframe turns counter-clockwise
+  // from above, negative yaw in the z-down frame: -c (T1 + T3).
+  CHECK(wrench_from_motors(vehicle, {1.0, 0.0, 1.0, 0.0}).moment_B_N_m.z() == -2 * vehicle.yaw_coeff_m);
+  CHECK(wrench_from_motors(vehicle, {0.0, 1.0, 0.0, 1.0}).moment_B_N_m.z() == 2 * vehicle.yaw_coeff_m);
+  // Spin changes only the yaw row.
+  const Wrench w = wrench_from_motors(vehicle, {1.0, 2.0, 3.0, 4.0});
+  const Wrench preset = wrench_from_motors(thesis_quad(), {1.0, 2.0, 3.0, 4.0});
+  CHECK(w.thrust_N == preset.thrust_N);
+  CHECK(w.moment_B_N_m.head<2>() == preset.moment_B_N_m.head<2>());
+  CHECK(w.moment_B_N_m.z() == -preset.moment_B_N_m.z());
 }
