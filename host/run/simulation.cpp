@@ -138,7 +138,7 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   const gnc_sensors& sensors = sensor_suite.readings();
 
   sim::State x = sc.initial_state;
-  sim::TrigCarry trig_carry;
+  sim::Integrator integrator(model, sc.simulation.attitude);
   bool on_ground = sc.simulation.ground && x[sim::Z] >= 0;
   sim::MotorLag motors(sc.actuators.motor_time_constant_s);
   std::array<double, 4> motor_command_N{};
@@ -177,7 +177,7 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
 
     // Sensors sample the truth at their own instants and hold the value until the next one.
     if (sensor_suite.due(t)) {
-      const sim::EulerTrig& trig = trig_carry.of(x);
+      const sim::EulerTrig& trig = integrator.trig(x);
       const Eigen::Vector3d accel_I =
           on_ground ? Eigen::Vector3d::Zero()
                     : Eigen::Vector3d(sim::state_derivative(model, vehicle, x, trig, u).segment<3>(sim::VX));
@@ -263,9 +263,21 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
     const double dt = t_next - t;
 
     // Everything above is held over the step (zero-order hold), the motors' thrust including
-    // this tick's command when they have no lag.
-    x = sim::rk4_step(model, vehicle, x, u, dt, trig_carry);
-    motors.advance(motor_command_N, dt);
+    // this tick's command when they have no lag; lagging motors (their exact response to the
+    // held command) and drag (from each RK4 stage's velocity) act as they change within it.
+    sim::StepInput step_input{u};
+    step_input.drag_coeff_N_s_m = density_ratio * sc.environment.wind.drag_coeff_N_s_m;
+    const bool lagging = motors.lags() && !same_bits(motors.thrust_N(), motor_command_N);
+    sim::MotorLag::Stages lag;
+    if (lagging) {
+      lag = motors.stages(motor_command_N, dt);
+      step_input.rotors_vary = true;
+      step_input.middle = sim::wrench_from_motors(vehicle, felt_thrust_N(t, lag.middle_N));
+      step_input.end = sim::wrench_from_motors(vehicle, felt_thrust_N(t, lag.end_N));
+    }
+    x = integrator.step(vehicle, x, step_input, dt);
+    if (lagging) motors.reset(lag.end_N);
+    else motors.advance(motor_command_N, dt);
     if (physics_step) {
       // The wind evolves on the physics grid, whatever other events fall between.
       wind_I_m_s = wind.step(1 / sc.simulation.physics_rate_hz, std::max(0.0, -x[sim::Z]), airspeed_m_s) +

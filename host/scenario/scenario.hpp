@@ -51,6 +51,7 @@ struct Simulation {
   double duration_s = 60;
   uint64_t seed = 0;
   sim::Model dynamics = sim::Model::nonlinear;
+  sim::Attitude attitude = sim::Attitude::quaternion;  // the nonlinear model's (the linear is Euler)
   double physics_rate_hz = 1000;
   bool ground = true;
   Feedback feedback = Feedback::truth;

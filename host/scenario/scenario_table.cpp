@@ -17,8 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 
 Simulation read_simulation(const Section& section) {
-  section.check_keys({"duration_s", "seed", "dynamics", "physics_rate_hz", "ground", "feedback",
-                      "noise", "crash_speed_m_s"},
+  section.check_keys({"duration_s", "seed", "dynamics", "attitude", "physics_rate_hz", "ground",
+                      "feedback", "noise", "crash_speed_m_s"},
                      "unknown key");
   Simulation simulation;
   if (!section.find("duration_s"))
@@ -27,6 +27,16 @@ Simulation read_simulation(const Section& section) {
   simulation.seed = static_cast<uint64_t>(section.integer("seed", non_negative).value_or(0));
   if (auto dynamics = section.choice("dynamics", {"linear", "nonlinear"}))
     simulation.dynamics = *dynamics == "linear" ? sim::Model::linear : sim::Model::nonlinear;
+  if (auto attitude = section.choice("attitude", {"quaternion", "euler"}))
+    simulation.attitude = *attitude == "euler" ? sim::Attitude::euler : sim::Attitude::quaternion;
+  if (simulation.dynamics == sim::Model::linear) {
+    // The linear model is the thesis's Euler-angle linearisation: there is nothing to choose.
+    if (const toml::node* at = section.find("attitude"); at && simulation.attitude != sim::Attitude::euler)
+      section.reader().fail(at->source(), section.key_path("attitude"),
+                            "the linear model integrates Euler angles; remove attitude or set "
+                            "dynamics = \"nonlinear\"");
+    simulation.attitude = sim::Attitude::euler;
+  }
   simulation.physics_rate_hz =
       section.number("physics_rate_hz", positive).value_or(simulation.physics_rate_hz);
   simulation.ground = section.boolean("ground").value_or(simulation.ground);

@@ -5,7 +5,10 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <cmath>
+#include <cstring>
+#include <utility>
 
+#include "sim/actuators.hpp"
 #include "sim/rotation.hpp"
 
 using namespace gnc::sim;
@@ -311,5 +314,199 @@ TEST_CASE("sim/dynamics: steps with a TrigCarry match steps without one to round
   for (int i = 0; i < 3; ++i) {
     CHECK(trig.s[i] == doctest::Approx(std::sin(carried[PHI + i])).epsilon(1e-14).scale(1));
     CHECK(trig.c[i] == doctest::Approx(std::cos(carried[PHI + i])).epsilon(1e-14).scale(1));
+  }
+}
+
+// ---- The Integrator: drag and motor lag inside the step, quaternion attitude ----
+
+namespace {
+
+// Steps an Integrator with a constant input (the rotors held, no drag).
+State fly_integrator(Integrator& integrator, const Vehicle& vehicle, const Wrench& u, double duration_s,
+                     double dt_s, State x = State::Zero()) {
+  const long steps = std::lround(duration_s / dt_s);
+  for (long i = 0; i < steps; ++i) x = integrator.step(vehicle, x, StepInput{u}, dt_s);
+  return x;
+}
+
+// The inertial angular momentum R_IB I omega of a state (its attitude from the Euler angles).
+Eigen::Vector3d momentum_I(const Vehicle& body, const State& s) {
+  return rotation_BI(s[PHI], s[THETA], s[PSI]).transpose() * (body.inertia_kg_m2 * s.segment<3>(P));
+}
+
+Vehicle tumbling_body() {
+  Vehicle body = thesis_quad();
+  body.inertia_kg_m2(0, 1) = body.inertia_kg_m2(1, 0) = 4e-4;
+  body.inertia_kg_m2(0, 2) = body.inertia_kg_m2(2, 0) = -2e-4;
+  return body;
+}
+
+State tumbling_start() {
+  State x = State::Zero();
+  x.segment<3>(P) << 0.7, -1.3, 0.9;
+  return x;
+}
+
+double momentum_drift(const Vehicle& body, Attitude attitude, double dt_s) {
+  Integrator integrator(Model::nonlinear, attitude);
+  const State start = tumbling_start();
+  const State end = fly_integrator(integrator, body, wrench(0), 10.0, dt_s, start);
+  return (momentum_I(body, end) - momentum_I(body, start)).norm() / momentum_I(body, start).norm();
+}
+
+}  // namespace
+
+TEST_CASE("sim/dynamics: the Integrator with Euler attitude and a held input is rk4_step bit for bit") {
+  const Vehicle quad = thesis_quad();
+  State start = State::Zero();
+  start.segment<3>(PHI) << 0.3, -0.2, 3.0;
+  start.segment<3>(P) << 4.0, -3.0, 5.0;
+  const Wrench u = wrench(6.5, 2e-4, -1e-4, 5e-5);
+  for (const Model model : {Model::linear, Model::nonlinear}) {
+    CAPTURE(static_cast<int>(model));
+    State plain = start, stepped = start;
+    TrigCarry carry;
+    Integrator integrator(model, Attitude::euler);
+    for (int k = 0; k < 2000; ++k) {
+      plain = model == Model::linear ? rk4_step(model, quad, plain, u, physics_dt_s)
+                                     : rk4_step(model, quad, plain, u, physics_dt_s, carry);
+      stepped = integrator.step(quad, stepped, StepInput{u}, physics_dt_s);
+    }
+    CHECK(std::memcmp(plain.data(), stepped.data(), sizeof(double) * 12) == 0);
+  }
+}
+
+TEST_CASE("sim/dynamics: quaternion attitude keeps a free tumble's momentum (4th order in the step) and energy") {
+  const Vehicle body = tumbling_body();
+  // 10 s at 1 kHz, the thesis rate: no worse than the Euler-angle integrator (1.3e-8).
+  const double euler_drift = momentum_drift(body, Attitude::euler, physics_dt_s);
+  const double quaternion_drift = momentum_drift(body, Attitude::quaternion, physics_dt_s);
+  CAPTURE(euler_drift);
+  CAPTURE(quaternion_drift);
+  CHECK(quaternion_drift <= 1.3e-8);
+  CHECK(quaternion_drift <= euler_drift);
+  // The drift is RK4's truncation: 2^4 = 16 less per halving of the step. Coarse steps
+  // (20 to 5 ms, |omega| h up to 0.035 rad) keep it above rounding.
+  const double d20 = momentum_drift(body, Attitude::quaternion, 0.02);
+  const double d10 = momentum_drift(body, Attitude::quaternion, 0.01);
+  const double d5 = momentum_drift(body, Attitude::quaternion, 0.005);
+  CAPTURE(d20);
+  CAPTURE(d10);
+  CAPTURE(d5);
+  CHECK(d20 / d10 == doctest::Approx(16).epsilon(2.0 / 16));
+  CHECK(d10 / d5 == doctest::Approx(16).epsilon(2.0 / 16));
+  // The energy depends on omega alone (Euler's equations): 1e4 RK4 steps of (|omega| h)^5.
+  Integrator integrator(Model::nonlinear, Attitude::quaternion);
+  const State start = tumbling_start();
+  const State end = fly_integrator(integrator, body, wrench(0), 10.0, physics_dt_s, start);
+  auto energy = [&](const State& s) { return 0.5 * s.segment<3>(P).dot(body.inertia_kg_m2 * s.segment<3>(P)); };
+  CHECK(std::abs(energy(end) - energy(start)) <= 1e-12 * energy(start));
+}
+
+TEST_CASE("sim/dynamics: a scripted 360 deg pitch loop flies through 90 deg as the closed form") {
+  // +tau for 1 s then -tau for 1 s with tau = 2 pi Iyy: theta turns by a t^2 / 2, a = 2 pi
+  // rad/s^2, then decelerates to rest a full turn later. No thrust, no gravity's effect on the
+  // attitude. The reported Euler angles must describe R_IB = Ry(theta(t)) all the way round.
+  const Vehicle quad = thesis_quad();
+  const double a = 2 * M_PI, tau = a * quad.inertia_kg_m2(1, 1);
+  auto theta_closed = [&](double t) {
+    return t <= 1 ? 0.5 * a * t * t : M_PI + a * (t - 1) - 0.5 * a * (t - 1) * (t - 1);
+  };
+  Integrator integrator(Model::nonlinear, Attitude::quaternion);
+  State x = State::Zero();
+  double max_error = 0, max_pitch = 0;
+  bool past_vertical = false;
+  for (int k = 1; k <= 2000; ++k) {
+    x = integrator.step(quad, x, StepInput{wrench(0, 0, k <= 1000 ? tau : -tau, 0)}, physics_dt_s);
+    REQUIRE(x.allFinite());
+    const Eigen::Matrix3d R_IB = rotation_BI(x[PHI], x[THETA], x[PSI]).transpose();
+    const Eigen::Matrix3d expected =
+        Eigen::AngleAxisd(theta_closed(k * physics_dt_s), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    max_error = std::max(max_error, (R_IB - expected).cwiseAbs().maxCoeff());
+    max_pitch = std::max(max_pitch, x[THETA]);
+    past_vertical |= theta_closed(k * physics_dt_s) > M_PI / 2 && std::cos(x[PHI]) < 0;
+  }
+  // RK4 on q_dot = q omega(t) / 2 with omega linear in t: truncation ~1e-13 over the loop.
+  CHECK(max_error < 1e-10);
+  // Reached the vertical: the nearest step lands within half a step's turn (4.4 rad/s * 0.5 ms).
+  CHECK(std::abs(max_pitch - M_PI / 2) < 2.3e-3);
+  CHECK(past_vertical);  // and went over it: theta back below 90 deg, roll and yaw turned by pi
+  CHECK(std::abs(x[P + 1]) < 1e-9);  // at rest again
+}
+
+TEST_CASE("sim/dynamics: quaternion and Euler attitude fly the same away from gimbal lock") {
+  const Vehicle quad = thesis_quad();
+  State start = State::Zero();
+  start.segment<3>(PHI) << 0.3, -0.2, 3.0;
+  start.segment<3>(VX) << 1.0, -0.5, 0.2;
+  start.segment<3>(P) << 1.0, -0.8, 1.5;
+  const Wrench u = wrench(6.5, 2e-4, -1e-4, 5e-5);
+  Integrator euler(Model::nonlinear, Attitude::euler), quaternion(Model::nonlinear, Attitude::quaternion);
+  const State a = fly_integrator(euler, quad, u, 1.0, physics_dt_s, start);
+  const State b = fly_integrator(quaternion, quad, u, 1.0, physics_dt_s, start);
+  REQUIRE(std::abs(a[THETA]) < 1.2);  // stayed clear of 90 deg
+  // Two 4th-order integrations of the same motion in different coordinates: (|omega| h)^4
+  // truncation each, ~1e-11 here.
+  CHECK((a - b).cwiseAbs().maxCoeff() < 1e-9);
+}
+
+TEST_CASE("sim/dynamics: motor lag inside the step follows the closed form of a lagging climb") {
+  // Level, four motors lagging (tau 20 ms) from 1.2 N each to 1.6 N each: the thrust is
+  // T(t) = Tc + (T0 - Tc) e^(-t/tau), and vz_dot = g - T(t)/m integrates in closed form.
+  Vehicle quad = thesis_quad();
+  quad.arm_y_m.fill(0.078125);  // symmetric (the mask's): equal thrusts make no pitching moment
+  const double tau_s = 0.02, t0_N = 4 * 1.2, tc_N = 4 * 1.6, m = quad.mass_kg, g = quad.gravity_m_s2;
+  MotorLag motors(tau_s);
+  motors.reset({1.2, 1.2, 1.2, 1.2});
+  const std::array<double, 4> command{1.6, 1.6, 1.6, 1.6};
+  for (const Attitude attitude : {Attitude::euler, Attitude::quaternion}) {
+    CAPTURE(static_cast<int>(attitude));
+    motors.reset({1.2, 1.2, 1.2, 1.2});
+    Integrator integrator(Model::nonlinear, attitude);
+    State x = State::Zero();
+    for (int k = 0; k < 200; ++k) {
+      StepInput in{wrench_from_motors(quad, motors.thrust_N())};
+      const MotorLag::Stages stages = motors.stages(command, physics_dt_s);
+      in.rotors_vary = true;
+      in.middle = wrench_from_motors(quad, stages.middle_N);
+      in.end = wrench_from_motors(quad, stages.end_N);
+      x = integrator.step(quad, x, in, physics_dt_s);
+      motors.reset(stages.end_N);
+    }
+    const double t = 0.2, decay = std::exp(-t / tau_s);
+    const double vz = g * t - (tc_N * t + (t0_N - tc_N) * tau_s * (1 - decay)) / m;
+    const double z = 0.5 * g * t * t -
+                     (0.5 * tc_N * t * t + (t0_N - tc_N) * tau_s * (t - tau_s * (1 - decay))) / m;
+    // RK4 on e^(-t/tau) at h/tau = 0.05: (h/tau)^4 / 120 relative per unit, ~1e-9 of 1 m/s.
+    // The lag frozen at each step's start instead was off by 4e-4 m/s.
+    CHECK(x[VZ] == doctest::Approx(vz).epsilon(1e-9));
+    CHECK(x[Z] == doctest::Approx(z).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("sim/dynamics: drag inside the step follows the closed form of a velocity relaxing to the wind") {
+  // Level at hover thrust, drag -k (v - w): v(t) = w + (v0 - w) e^(-k t / m) horizontally.
+  const Vehicle quad = thesis_quad();
+  const double k = 0.5, m = quad.mass_kg;
+  const Eigen::Vector3d wind(2.0, -1.0, 0.0);
+  const std::pair<Model, Attitude> integrations[] = {{Model::linear, Attitude::euler},
+                                                      {Model::nonlinear, Attitude::euler},
+                                                      {Model::nonlinear, Attitude::quaternion}};
+  for (const auto& [model, attitude] : integrations) {
+    CAPTURE(static_cast<int>(model));
+    CAPTURE(static_cast<int>(attitude));
+    Integrator integrator(model, attitude);
+    State x = State::Zero();
+    for (int s = 0; s < 3000; ++s) {
+      StepInput in{wrench(quad.hover_thrust_N())};
+      in.start.external_force_I_N = -k * (x.segment<3>(VX) - wind);
+      in.drag_coeff_N_s_m = k;
+      x = integrator.step(quad, x, in, physics_dt_s);
+    }
+    const double t = 3.0, decay = std::exp(-k * t / m);
+    for (int i = 0; i < 2; ++i) {
+      CHECK(x[VX + i] == doctest::Approx(wind[i] * (1 - decay)).epsilon(1e-11));
+      CHECK(x[X + i] == doctest::Approx(wind[i] * (t - m / k * (1 - decay))).epsilon(1e-11));
+    }
   }
 }
