@@ -3,7 +3,10 @@
 //   bench_gnclab [--repeat N] [--only TEXT]   (--only: the runs whose label contains TEXT,
 //                                              e.g. under perf record)
 // Besides whole runs it times Sim 3's log rows written again without the simulation: the
-// ceiling of any logged run's real-time factor on this machine.
+// ceiling of any logged run's real-time factor on this machine; and the raw physics rate, RK4
+// steps per second of the nonlinear model alone (no sensors, no flight computer), for the
+// Euler-angle step (the thesis's, the only one before quaternion attitude) beside the quaternion
+// step, each with the input held and with motor lag and drag inside the step.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +22,8 @@
 
 #include "run/plugin_instance.hpp"
 #include "run/simulation.hpp"
+#include "sim/actuators.hpp"
+#include "sim/dynamics.hpp"
 #include "sim/vehicle.hpp"
 
 namespace fs = std::filesystem;
@@ -85,6 +90,39 @@ double time_log_alone(const gnc::scenario::Scenario& sc, int repeat) {
   }
   fs::remove(log_file);
   return median(walls);
+}
+
+// RK4 steps per second of the thesis quad's nonlinear model: hover thrust, no net moment and a
+// slow torque-free tumble (every term live, the attitude bounded over the million steps),
+// 1 kHz steps, nothing but the integrator.
+double physics_steps_per_s(gnc::sim::Attitude attitude, bool lag_and_drag, int repeat) {
+  using namespace gnc::sim;
+  const Vehicle quad = thesis_quad();
+  constexpr long steps = 1'000'000;
+  constexpr double dt_s = 1e-3;
+  std::vector<double> walls;
+  double sink = 0;
+  for (int r = 0; r < repeat; ++r) {
+    Integrator integrator(Model::nonlinear, attitude);
+    State x = State::Zero();
+    x.segment<3>(P) << 0.1, -0.05, 0.2;
+    StepInput in{Wrench{quad.hover_thrust_N(), Eigen::Vector3d::Zero()}};
+    if (lag_and_drag) {
+      in.rotors_vary = true;
+      in.middle = Wrench{quad.hover_thrust_N() + 1e-3, Eigen::Vector3d(1e-7, -1e-7, 0)};
+      in.end = Wrench{quad.hover_thrust_N() + 2e-3, Eigen::Vector3d(2e-7, -2e-7, 0)};
+      in.drag_coeff_N_s_m = 0.1;
+    }
+    const auto start = Clock::now();
+    for (long k = 0; k < steps; ++k) {
+      if (lag_and_drag) in.start.external_force_I_N = -0.1 * x.segment<3>(VX);
+      x = integrator.step(quad, x, in, dt_s);
+    }
+    walls.push_back(seconds_since(start));
+    sink += x[Z];
+  }
+  if (!std::isfinite(sink)) fmt::print("(sink {})\n", sink);
+  return double(steps) / median(walls);
 }
 
 // ns per controller step, through the loaded library's descriptor vs the class called directly.
@@ -198,6 +236,19 @@ int main(int argc, char** argv) {
     const double log_s = time_log_alone(sim3, repeat);
     fmt::print("{:<56} {:>10.2f} {:>12.0f}  (the ceiling with the log on)\n", label, log_s * 1e3,
                sim3.simulation.duration_s / log_s);
+  }
+
+  if (constexpr std::string_view label = "raw physics"; label.find(only) != std::string_view::npos) {
+    using gnc::sim::Attitude;
+    fmt::print("\nraw physics: RK4 steps/s, nonlinear model, no sensors     steps/s\n");
+    const struct { Attitude attitude; bool lag_and_drag; const char* label; } physics[] = {
+        {Attitude::euler, false, "Euler angles, input held (before)"},
+        {Attitude::quaternion, false, "quaternion, input held (after)"},
+        {Attitude::euler, true, "Euler angles, motor lag + drag in the step"},
+        {Attitude::quaternion, true, "quaternion, motor lag + drag in the step"},
+    };
+    for (const auto& p : physics)
+      fmt::print("  {:<54} {:>12.3g}\n", p.label, physics_steps_per_s(p.attitude, p.lag_and_drag, repeat));
   }
 
   if (!only.empty()) return 0;
