@@ -123,8 +123,12 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   // spinning motor is noisy: one stopped (motors off, shut down, lost) gives no thrust at all.
   // Only a noisy motor is kept from pulling below zero: the ideal actuator of the verification
   // cases may command negative thrust deviations.
+  const bool any_faults = !sc.faults.empty();
   auto felt_thrust_N = [&](double time_s, const std::array<double, 4>& motor_thrust_N) {
-    std::array<double, 4> thrust = sim::faulty_thrust(sc.faults, time_s, motor_thrust_N);
+    // faulty_thrust returns the thrust as it is without faults; skipping the call keeps the
+    // three evaluations of a lagging step cheap.
+    std::array<double, 4> thrust = any_faults ? sim::faulty_thrust(sc.faults, time_s, motor_thrust_N)
+                                              : motor_thrust_N;
     if (density_ratio != 1.0)
       for (double& f : thrust) f *= density_ratio;
     if (motor_process_noise)
@@ -139,6 +143,7 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
 
   sim::State x = sc.initial_state;
   sim::Integrator integrator(model, sc.simulation.attitude);
+  sim::StepInput step_input{sim::Wrench{}};  // refilled every step; middle and end when lagging
   bool on_ground = sc.simulation.ground && x[sim::Z] >= 0;
   sim::MotorLag motors(sc.actuators.motor_time_constant_s);
   std::array<double, 4> motor_command_N{};
@@ -265,7 +270,8 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
     // Everything above is held over the step (zero-order hold), the motors' thrust including
     // this tick's command when they have no lag; lagging motors (their exact response to the
     // held command) and drag (from each RK4 stage's velocity) act as they change within it.
-    sim::StepInput step_input{u};
+    step_input.start = u;
+    step_input.rotors_vary = false;
     step_input.drag_coeff_N_s_m = density_ratio * sc.environment.wind.drag_coeff_N_s_m;
     const bool lagging = motors.lags() && !same_bits(motors.thrust_N(), motor_command_N);
     sim::MotorLag::Stages lag;
