@@ -38,6 +38,7 @@ Vehicle thesis_quad() {
   // at full throttle; 225 gf is about a 56 % command, inside the 0-60 % span of the linear fits.
   v.max_thrust_N.fill(0.225 * 1000.0 * gram_force_N);
   v.idle_thrust_N = thesis_idle_thrust_N();
+  v.spin = thesis_equation_spin;  // reproduces the thesis's (4.22); check the real props' spin
   return v;
 }
 
@@ -55,6 +56,7 @@ Vehicle rolling_spider() {
   v.gravity_m_s2 = 9.81;
   v.max_thrust_N.fill(0.30);  // thrust-to-weight about 1.9, typical of toy-class micro quads
   v.idle_thrust_N = 0.0;
+  v.spin = thesis_equation_spin;  // the thesis's (4.22), as for the thesis quad
   return v;
 }
 
@@ -76,10 +78,8 @@ gnc_vehicle to_abi(const Vehicle& vehicle, double flight_rate_hz) {
   abi.gravity_m_s2 = static_cast<float>(vehicle.gravity_m_s2);
   abi.idle_thrust_N = static_cast<float>(vehicle.idle_thrust_N);
   abi.flight_rate_hz = static_cast<float>(flight_rate_hz);
-  // The plant's yaw torque is c (T1 - T2 + T3 - T4) = -c sum(spin_i T_i): M1 and M3 counter-
-  // clockwise from above, M2 and M4 clockwise (ABI 1.1; scenarios/README.md, "spin").
-  const int32_t spin[4] = {GNC_SPIN_CCW, GNC_SPIN_CW, GNC_SPIN_CCW, GNC_SPIN_CW};
-  for (int i = 0; i < 4; ++i) abi.rotor_spin[i] = spin[i];
+  for (int i = 0; i < 4; ++i)  // ABI 1.1: the spins the plant's yaw torque follows
+    abi.rotor_spin[i] = vehicle.spin[i] == Spin::cw ? GNC_SPIN_CW : GNC_SPIN_CCW;
   return abi;
 }
 
