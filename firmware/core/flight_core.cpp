@@ -40,7 +40,7 @@ void keep_declared(const gnc_state& written, uint32_t writes_state, gnc_state& e
 
 FlightCore::FlightCore(const gnc_vehicle& vehicle, const FlightConfig& config,
                        const FlightSlots& slots)
-    : mixer_(vehicle, config.motor_yaw_sign),
+    : mixer_(vehicle),
       config_(config),
       slots_(slots),
       calibration_(vehicle.gravity_m_s2),

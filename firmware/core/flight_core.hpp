@@ -37,9 +37,6 @@ struct FlightConfig {
   float calibration_s = 0;      // sensor calibration at rest before flight; 0 = none
   float stop_at_s = -1;         // a stop command at this time (core time); < 0 = never
   SupervisorConfig supervisor;
-  // The yaw sign of each motor's spin for the mixer (core/mixer.hpp): +1 counter-clockwise seen
-  // from above, -1 clockwise. The default is the thesis's (4.22).
-  float motor_yaw_sign[4] = {1, -1, 1, -1};
 };
 
 struct TickInput {

@@ -5,15 +5,17 @@
 
 namespace gnc::flight {
 
-Mixer::Mixer(const gnc_vehicle& v, const float yaw_sign[4]) : idle_N_(v.idle_thrust_N) {
+Mixer::Mixer(const gnc_vehicle& v) : idle_N_(v.idle_thrust_N) {
   Eigen::Matrix4d m;
   const double c = double(v.yaw_coeff_m);
+  double yaw_sign[4];  // the drag torque opposes the spin: a clockwise rotor yaws the airframe -
+  for (int i = 0; i < 4; ++i) yaw_sign[i] = -double(v.rotor_spin[i]);
   const float* lx = v.arm_x_m;
   const float* ly = v.arm_y_m;
   m << 1, 1, 1, 1,
       lx[0], -lx[1], -lx[2], lx[3],
       ly[0], ly[1], -ly[2], -ly[3],
-      c * double(yaw_sign[0]), c * double(yaw_sign[1]), c * double(yaw_sign[2]), c * double(yaw_sign[3]);
+      c * yaw_sign[0], c * yaw_sign[1], c * yaw_sign[2], c * yaw_sign[3];
   Eigen::FullPivLU<Eigen::Matrix4d> lu(m);
   ok_ = lu.isInvertible();
   const Eigen::Matrix4d inverse = ok_ ? Eigen::Matrix4d(lu.inverse()) : Eigen::Matrix4d::Zero();

@@ -1,8 +1,8 @@
 // Motor mixing (digest section 3): wrench u = [T, tau_phi, tau_theta, tau_psi] = M [T1..T4] with
 // rows [1 1 1 1], [L_x1 -L_x2 -L_x3 L_x4], [L_y1 L_y2 -L_y3 -L_y4], [c s1, c s2, c s3, c s4]:
 // s_i the yaw sign of motor i's spin, +1 counter-clockwise seen from above, -1 clockwise (the
-// reaction torque of its drag, see host/sim/vehicle.hpp). The thesis's [c -c c -c] (its 4.22)
-// is s = {+1, -1, +1, -1}. The mixer applies M^-1 to a command and optionally clips each motor
+// reaction torque of its drag, see host/sim/vehicle.hpp): s_i = -gnc_vehicle.rotor_spin[i].
+// The thesis's [c -c c -c] (its 4.22) is s = {+1, -1, +1, -1}. The mixer applies M^-1 to a command and optionally clips each motor
 // to [idle, max].
 #pragma once
 
@@ -13,8 +13,8 @@ namespace gnc::flight {
 class Mixer {
  public:
   // Precomputes M^-1 (in double, once). An invalid geometry (singular M) leaves ok() false.
-  // yaw_sign: s_i per motor, each +1 or -1 (gnc_vehicle does not carry the spins yet).
-  Mixer(const gnc_vehicle& vehicle, const float yaw_sign[4]);
+  // The spins come from vehicle.rotor_spin (ABI 1.1).
+  explicit Mixer(const gnc_vehicle& vehicle);
   bool ok() const { return ok_; }
 
   // Per-motor thrusts for a wrench, unclipped.

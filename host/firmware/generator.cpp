@@ -127,12 +127,10 @@ std::string flight_literal(const flight::FlightConfig& c) {
       "{{.rate_hz = {}, .saturation = {}, .feedback_truth = {}, .calibration_s = {},\n"
       "     .stop_at_s = {},\n"
       "     .supervisor = {{.linear_range_restriction = {}, .recovery_rad = {},\n"
-      "                    .resume_rad = {}, .shutdown_rad = {}, .resume_rate_rad_s = {}}},\n"
-      "     .motor_yaw_sign = {}}}",
+      "                    .resume_rad = {}, .shutdown_rad = {}, .resume_rate_rad_s = {}}}}}",
       single(c.rate_hz), c.saturation, c.feedback_truth, single(c.calibration_s),
       single(c.stop_at_s), s.linear_range_restriction, single(s.recovery_rad),
-      single(s.resume_rad), single(s.shutdown_rad), single(s.resume_rate_rad_s),
-      singles(c.motor_yaw_sign, 4));
+      single(s.resume_rad), single(s.shutdown_rad), single(s.resume_rate_rad_s));
 }
 
 }  // namespace

@@ -21,7 +21,6 @@ flight::FlightConfig flight_config(const scenario::Scenario& sc) {
           {s.linear_range_restriction, float(s.recovery_deg * rad_per_deg),
            float(s.resume_deg * rad_per_deg), float(s.shutdown_deg * rad_per_deg),
            float(s.resume_rate_deg_s * rad_per_deg)}};
-  for (int i = 0; i < 4; ++i) config.motor_yaw_sign[i] = float(sc.known_vehicle().yaw_sign(i));
   return config;
 }
 

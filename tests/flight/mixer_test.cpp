@@ -12,8 +12,6 @@ namespace {
 const gnc::sim::Vehicle quad = gnc::sim::thesis_quad();
 const gnc_vehicle abi = gnc::sim::to_abi(quad, 119.0);
 // The presets' spins (ccw, cw, ccw, cw seen from above): the thesis's [c -c c -c] yaw row.
-const float yaw_sign[4] = {float(quad.yaw_sign(0)), float(quad.yaw_sign(1)), float(quad.yaw_sign(2)),
-                           float(quad.yaw_sign(3))};
 // Float mixer on wrenches of order 1 N / 0.01 N m: float rounding is ~1e-7 relative.
 constexpr double tol_N = 1e-5, tol_N_m = 1e-7;
 
@@ -23,7 +21,7 @@ gnc::sim::Wrench sim_wrench(float t1, float t2, float t3, float t4) {
 }  // namespace
 
 TEST_CASE("mixer round trip: motors_from_wrench then wrench_from_motors returns the wrench") {
-  const Mixer mixer(abi, yaw_sign);
+  const Mixer mixer(abi);
   REQUIRE(mixer.ok());
   const float wrench[4] = {6.1f, 0.012f, -0.02f, 0.003f};
   float motors[4], back[4];
@@ -36,7 +34,7 @@ TEST_CASE("mixer round trip: motors_from_wrench then wrench_from_motors returns 
 TEST_CASE("command through the mixer equals the command fed straight into the dynamics") {
   // The simulator's rotor model (double) applied to the mixer's motor thrusts gives back the
   // commanded wrench: the actuator block is transparent when nothing saturates.
-  const Mixer mixer(abi, yaw_sign);
+  const Mixer mixer(abi);
   const float wrench[4] = {5.768f, 0.001f, -0.002f, 0.0005f};
   float m[4];
   mixer.motors_from_wrench(wrench, m);
@@ -46,7 +44,7 @@ TEST_CASE("command through the mixer equals the command fed straight into the dy
 }
 
 TEST_CASE("hover trim splits over the motors by the arm geometry and sums to m g") {
-  const Mixer mixer(abi, yaw_sign);
+  const Mixer mixer(abi);
   const float hover[4] = {float(quad.hover_thrust_N()), 0, 0, 0};
   float m[4];
   mixer.motors_from_wrench(hover, m);
@@ -87,7 +85,7 @@ TEST_CASE("per-motor verification cases (thesis chapter 6) give the expected wre
 }
 
 TEST_CASE("saturation clips each motor to [idle, max] and reports it") {
-  const Mixer mixer(abi, yaw_sign);
+  const Mixer mixer(abi);
   float m[4] = {-1.0f, 0.5f, 100.0f, abi.idle_thrust_N};
   CHECK(mixer.saturate(m));
   CHECK(m[0] == abi.idle_thrust_N);
@@ -100,7 +98,7 @@ TEST_CASE("saturation clips each motor to [idle, max] and reports it") {
 TEST_CASE("a geometry without arms is reported as a singular mixer") {
   gnc_vehicle bad = abi;
   for (float& l : bad.arm_x_m) l = 0;
-  CHECK_FALSE(Mixer(bad, yaw_sign).ok());
+  CHECK_FALSE(Mixer(bad).ok());
 }
 
 TEST_CASE("the mixer takes each motor's yaw sign from the vehicle's spins: it inverts the plant for either set") {
@@ -109,9 +107,8 @@ TEST_CASE("the mixer takes each motor's yaw sign from the vehicle's spins: it in
   // the commanded way. A mixer assuming the other spins would yaw the airframe backwards.
   gnc::sim::Vehicle flipped = quad;
   flipped.spin = {gnc::sim::Spin::cw, gnc::sim::Spin::ccw, gnc::sim::Spin::cw, gnc::sim::Spin::ccw};
-  const float flipped_sign[4] = {-1, 1, -1, 1};
-  const Mixer mixer(abi, flipped_sign);
-  const Mixer assuming_preset(abi, yaw_sign);
+  const Mixer mixer(gnc::sim::to_abi(flipped, 119.0));  // rotor_spin carries the spins
+  const Mixer assuming_preset(abi);
   const float wrench[4] = {5.768f, 0.0f, 0.0f, 0.002f};
   float m[4], wrong[4];
   mixer.motors_from_wrench(wrench, m);
