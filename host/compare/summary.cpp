@@ -176,9 +176,10 @@ constexpr const char* ranking_note =
 }  // namespace
 
 const char* const best_rule =
-    "best: the best median among the variants whose runs all completed, when against every other "
-    "such variant the 95 % bootstrap intervals of the medians do not overlap and the medians "
-    "differ by >= 1 %; a variant with a failed run (!) is never best.";
+    "best: the best median among the variants whose runs all completed (and all completed their "
+    "mission, where the guidance reports one), when against every other such variant the 95 % "
+    "bootstrap intervals of the medians do not overlap and the medians differ by >= 1 %; a "
+    "variant with a failed run or an unfinished mission (!) is never best.";
 
 namespace {
 
@@ -240,7 +241,13 @@ Summary summarize(const std::vector<std::string>& variant_names, const std::vect
       ++s.counts.runs;
       ++s.counts.outcomes[std::size_t(r.outcome)];
     }
-    s.ranked = s.counts.all_completed();
+    // Ranked: every run completed, and completed its mission where its guidance reports one
+    // (ABI 1.1 report_mission): a variant that never reaches the waypoints is not "best".
+    s.ranked = s.counts.all_completed() &&
+               std::none_of(runs.begin(), runs.end(), [&](const RunOutcome& r) {
+                 const run::Figure* mission = r.variant == v ? find_figure(r, "mission_completed") : nullptr;
+                 return mission && mission->value != 1;
+               });
     for (const FigureInfo& f : summary.figures) {
       std::vector<double> values;
       for (const RunOutcome& r : runs)

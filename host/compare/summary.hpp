@@ -50,7 +50,7 @@ struct Counts {
 struct VariantSummary {
   std::string name;
   Counts counts;
-  bool ranked = false;                  // every run completed: may be marked best
+  bool ranked = false;                  // every run completed (and its mission): may be best
   std::vector<Statistics> statistics;   // one per Summary::figures
   std::vector<bool> best;               // per figure: meaningfully the best (see summarize)
 };
@@ -73,7 +73,8 @@ std::array<double, 2> median_interval(std::vector<double> values);
 // Statistics over each variant's completed runs (an early-ended run's metrics cover a shorter
 // flight and would flatter it); each Statistics says over how many of the runs it is taken and
 // the counts how every run ended ("crashed" is a count there, not a figure). The one ranking
-// rule: among the ranked variants (every run completed; at least two of them), the one with
+// rule: among the ranked variants (every run completed, and completed its mission where the
+// guidance reports one through ABI 1.1's report_mission; at least two of them), the one with
 // the best median is marked best on a figure when, against every other ranked variant, the two
 // medians' 95 % bootstrap intervals do not overlap and the medians differ by at least 1 % of
 // the larger magnitude. A variant with a run that did not complete is never best.

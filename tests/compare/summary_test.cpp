@@ -120,6 +120,18 @@ TEST_CASE("compare marks best only a clear, meaningful difference between fully 
     CHECK_FALSE(s.variants[2].best[error_figure]);
     CHECK(s.variants[1].best[error_figure]);  // the best of the two that always completed
   }
+  SUBCASE("a variant whose guidance reports an unfinished mission is never best (ABI 1.1)") {
+    // Every run completed its flight, but one of c's never reached its last waypoint.
+    std::vector<RunOutcome> lazy = completed_runs(2, {0.01, 0.01, 0.01});
+    for (RunOutcome& r : lazy) r.figures.push_back({"mission_completed", r.seed == 1 ? 0.0 : 1.0, ""});
+    std::vector<RunOutcome> done = completed_runs(1, low);
+    for (RunOutcome& r : done) r.figures.push_back({"mission_completed", 1.0, ""});
+    const Summary s = summarize({"a", "b", "c"}, joined({completed_runs(0, high), done, lazy}));
+    CHECK(s.variants[1].ranked);
+    CHECK_FALSE(s.variants[2].ranked);
+    CHECK_FALSE(s.variants[2].best[error_figure]);
+    CHECK(s.variants[1].best[error_figure]);
+  }
   SUBCASE("fewer than two fully completed variants: nothing to rank") {
     std::vector<RunOutcome> failed = completed_runs(1, high);
     failed.push_back(run(1, 9, Outcome::timed_out, 0));
