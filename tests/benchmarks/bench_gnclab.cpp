@@ -141,14 +141,16 @@ struct CallFigures {
 CallFigures time_controller_calls(const gnc::scenario::Scenario& sc) {
   const gnc_vehicle vehicle = gnc::sim::to_abi(sc.vehicle, sc.flight.rate_hz);
   gnc::run::SignalTable signals;
-  gnc::run::PluginInstance loaded(sc.controller, vehicle, signals);  // from gnc_controllers.so
+  gnc::run::MissionProgress mission;
+  gnc::run::PluginInstance loaded(sc.controller, vehicle, signals, mission);  // from gnc_controllers.so
 
   std::vector<gnc_param_value> values;
   for (const auto& p : sc.controller.params)
     values.push_back({p.number, p.string.c_str(), p.array.empty() ? nullptr : p.array.data(), p.rows, p.cols});
   const gnc_host host{sizeof(gnc_host), nullptr, [](void*, gnc_log_level, const char*) {},
                       [](void*, const char*, const char*) { return int32_t(-1); },
-                      [](void*, int32_t, float) {}};
+                      [](void*, int32_t, float) {}, GNC_ABI_MINOR,
+                               [](void*, uint32_t, uint32_t, int32_t) {}};
   char error[256];
   PidCascaded direct;
   const gnc::Init init{gnc::Params{PidCascaded::params, std::size(PidCascaded::params), values.data()},

@@ -209,9 +209,9 @@ def isolates_segfault_hang_and_nan():
             variants["hang"]["outcomes"]["timeout"], variants["nan"]["outcomes"]["non_finite"],
             variants["killed"]["outcomes"]["killed"]) != (2, 2, 2, 2, 2):
         fail(f"summary.json counts are wrong: {variants}")
-    if variants["good"]["figures"]["position_rms_error"]["mean"] is None:
+    if variants["good"]["figures"]["position_rms_error"]["mean"] == "NaN":
         fail("summary.json has no statistics for the good variant")
-    if variants["nan"]["figures"]["position_rms_error"]["mean"] is not None:
+    if variants["nan"]["figures"]["position_rms_error"]["mean"] != "NaN":  # the JSON rule's NaN
         fail("a variant without completed runs has statistics")
     for name in ("summary.csv", "summary.md"):
         if os.path.getsize(f"{folder}/{name}") == 0:
@@ -272,7 +272,7 @@ def interrupted_compare_summarises_what_flew():
             variants = {v["name"]: v for v in json.load(f)["variants"]}
         if (variants["good"]["outcomes"]["completed"], variants["hang"]["outcomes"]["interrupted"]) != (3, 3):
             fail(f"{case}: summary.json counts are wrong: {variants}")
-        if variants["good"]["figures"]["position_rms_error"]["mean"] is None:
+        if variants["good"]["figures"]["position_rms_error"]["mean"] == "NaN":
             fail(f"{case}: summary.json has no statistics for the runs that completed")
         if not os.path.isfile(f"{folder}/report.html") or "wrote" not in stdout:
             fail(f"{case}: the report was not written:\n{stdout}")
@@ -308,9 +308,12 @@ def check_honest_summary(folder):
     """The summary's counts are the runs' own outcomes (runs.csv), every statistic says over how
     many runs it is taken, and no variant with a run that did not complete is marked best, in
     summary.json, summary.md or report.html."""
-    outcomes = {}
+    outcomes, missions_done = {}, {}
     for x in rows(folder):
         outcomes.setdefault(x["variant"], []).append(x["outcome"])
+        # A guidance reporting its mission (ABI 1.1) ranks a variant only when every run completed it.
+        done = x.get("mission_completed", "")
+        missions_done.setdefault(x["variant"], []).append(done in ("", "1"))
     with open(f"{folder}/summary.json") as f:
         summary = json.load(f)
     vocabulary = [o["id"] for o in summary["outcomes"]]
@@ -322,7 +325,7 @@ def check_honest_summary(folder):
             fail(f"{folder}: {v['name']}: summary counts {v['outcomes']}, runs.csv {counted}")
         if abs(v["success_rate"] - counted["completed"] / len(ran)) > 1e-12:
             fail(f"{folder}: {v['name']}: success rate {v['success_rate']}, runs.csv {counted}")
-        if v["ranked"] != (counted["completed"] == len(ran)):
+        if v["ranked"] != (counted["completed"] == len(ran) and all(missions_done[v["name"]])):
             fail(f"{folder}: {v['name']}: ranked {v['ranked']} with outcomes {counted}")
         for name, s in v["figures"].items():
             if s["runs"] != len(ran) or s["count"] > counted["completed"]:

@@ -98,7 +98,8 @@ firmware::StaticImage image() {
   const gnc_vehicle vehicle{sizeof(gnc_vehicle), 0.588f,
                             {0.002390945f, 0, 0, 0, 0.003543197f, 0, 0, 0, 0.002317318f},
                             {0.081f, 0.081f, 0.081f, 0.081f}, {0.076f, 0.076f, 0.080f, 0.080f},
-                            0.016f, 9.81f, {max_N, max_N, max_N, max_N}, 0.1f * max_N, 100.0f};
+                            0.016f, 9.81f, {max_N, max_N, max_N, max_N}, 0.1f * max_N, 100.0f,
+                            {GNC_SPIN_CCW, GNC_SPIN_CW, GNC_SPIN_CCW, GNC_SPIN_CW}};
   return {"fuzz image", 0xF022u, plugins, 3, 1, false, vehicle, config,
           flight::thesis_esc_profile};
 }

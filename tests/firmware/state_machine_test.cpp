@@ -23,7 +23,8 @@ struct Instance {
     slot.instance = std::align(d.instance_align, d.instance_size, p, space);
     static const gnc_host host{sizeof(gnc_host), nullptr, [](void*, gnc_log_level, const char*) {},
                                [](void*, const char*, const char*) { return int32_t(-1); },
-                               [](void*, int32_t, float) {}};
+                               [](void*, int32_t, float) {}, GNC_ABI_MINOR,
+                               [](void*, uint32_t, uint32_t, int32_t) {}};
     char error[64];
     REQUIRE(d.init(slot.instance, params, &vehicle, &host, error, sizeof error) == GNC_OK);
   }

@@ -28,7 +28,7 @@ TEST_CASE("the CSV log's rows, across its buffer's flushes: each number as std::
   using enum gnc::run::Number;
   const std::vector<gnc::run::Column> columns = {
       {"t_s", float64}, {"tick", integer}, {"held_m", float32}, {"noisy_m", float32}, {"x_m", float64}};
-  std::string expected = "t_s,tick,held_m,noisy_m,x_m\n";
+  std::string expected = "t_s,tick,held_m,noisy_m,x_m,schema_version\n";  // the layout's version last
   std::mt19937_64 rng(7);
   std::normal_distribution<double> noise(0, 1);
   {
@@ -43,7 +43,7 @@ TEST_CASE("the CSV log's rows, across its buffer's flushes: each number as std::
       // The tick as an integer: 100000, not 1e+05.
       expected += reference_text(row[0]) + ',' + std::to_string(10 * tick) + ',' +
                   reference_text(float(row[2])) + ',' + reference_text(float(row[3])) + ',' +
-                  reference_text(row[4]) + '\n';
+                  reference_text(row[4]) + ",1\n";
     }
     log.end();
   }

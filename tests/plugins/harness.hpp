@@ -71,7 +71,12 @@ struct RecordingHost {
   std::vector<Message> messages;
   std::vector<std::string> signal_names;  // index = handle
   std::vector<float> signal_values;       // last value set, per handle
-  gnc_host abi{sizeof(gnc_host), this, &log, &declare_signal, &set_signal};
+  struct Mission {
+    uint32_t reached, total;
+    bool complete;
+  };
+  std::vector<Mission> missions;  // every report_mission call
+  gnc_host abi{sizeof(gnc_host), this, &log, &declare_signal, &set_signal, GNC_ABI_MINOR, &report_mission};
 
   RecordingHost() = default;
   RecordingHost(const RecordingHost&) = delete;
@@ -104,6 +109,9 @@ struct RecordingHost {
     REQUIRE(handle >= 0);
     REQUIRE(size_t(handle) < self(context).signal_values.size());
     self(context).signal_values[size_t(handle)] = value;
+  }
+  static void report_mission(void* context, uint32_t reached, uint32_t total, int32_t complete) {
+    self(context).missions.push_back({reached, total, complete != 0});
   }
 };
 

@@ -178,6 +178,15 @@ TEST_CASE("plugins/waypoint: at the end, hold keeps the last point, cycle return
     // After cycling, the vehicle is inside waypoint 0 (the origin) too and moves on to 1.
     CHECK(waypoint_index(g) == (cycle ? 1.0f : 2.0f));
     CHECK(r.pos_I_m[0] == (cycle ? 1.0f : 0.0f));
+    // The mission as the host hears it (ABI 1.1 report_mission): once at the start, then on
+    // each waypoint reached; a hold mission completes with its last waypoint, a cycle never.
+    const auto& m = g.host.missions;
+    REQUIRE(m.size() >= 4);
+    CHECK((m[0].reached == 0 && m[0].total == 3 && !m[0].complete));
+    CHECK((m[1].reached == 1 && m[2].reached == 2));
+    CHECK(m[3].reached == 3);
+    CHECK(m.back().complete == !cycle);
+    if (!cycle) CHECK(m.size() == 4);  // nothing more to report once it is complete
   }
 }
 

@@ -218,7 +218,7 @@ duration_s = 10.0
 plugin = "test.waypont"
 )"),
                 "6:10: guidance.plugin: unknown guidance plugin 'test.waypont' (did you mean "
-                "'test.waypoint'?)");
+                "'test.waypoint'?) (searched no plugin folder)");  // the test registry is static
 }
 
 TEST_CASE("scenario: a plugin of the wrong kind in a slot says its kind and lists the right ones") {
