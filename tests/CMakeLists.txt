@@ -35,8 +35,13 @@ function(gnc_add_test name)
     set(GNCLAB_TEST_LABEL quick)
   endif()
   doctest_discover_tests(${name} WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
-    PROPERTIES ENVIRONMENT "GNCLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};GNCLAB_BINARY_DIR=${PROJECT_BINARY_DIR}"
-               LABELS ${GNCLAB_TEST_LABEL})
+    PROPERTIES ENVIRONMENT "GNCLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};GNCLAB_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  # doctest sets its own (empty) LABELS on what it discovers; ctest reads this file after its
+  # list (<name>_TESTS) and gives them the folder's label.
+  set(labels_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(WRITE "${labels_file}"
+       "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS ${GNCLAB_TEST_LABEL})\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
 endfunction()
 
 add_subdirectory(bench)
