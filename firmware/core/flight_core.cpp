@@ -45,7 +45,16 @@ FlightCore::FlightCore(const gnc_vehicle& vehicle, const FlightConfig& config,
       slots_(slots),
       calibration_(vehicle.gravity_m_s2),
       supervisor_(config.supervisor),
-      mode_(config.calibration_s > 0 ? Mode::calibrating : Mode::flying) {}
+      mode_(config.calibration_s > 0 ? Mode::calibrating : Mode::flying) {
+  if (!slots_.trace) slots_.trace = &own_trace_;
+}
+
+int32_t FlightCore::index_of(const PluginSlot& slot) const {
+  if (&slot == slots_.guidance) return 0;
+  if (&slot >= slots_.navigation && &slot < slots_.navigation + slots_.navigation_count)
+    return int32_t(1 + (&slot - slots_.navigation));
+  return int32_t(slots_.navigation_count) + (&slot == slots_.controller ? 1 : 2);
+}
 
 gnc_context FlightCore::context_for(PluginSlot& slot, float flight_time_s) const {
   gnc_context context{sizeof(gnc_context), flight_tick_, flight_time_s,
@@ -84,8 +93,10 @@ TickResult FlightCore::fly(const TickInput& in, const gnc_sensors& sensors, Tick
     // The estimator writes into its own copy; only the fields it declared reach the estimate,
     // so one declaring phi cannot overwrite another's z.
     gnc_state own = estimate_;
-    if (failed(slot.descriptor->estimator_step(slot.instance, &context, &sensors, &own)))
-      return {Fault::plugin_failed, &slot};
+    slots_.trace->enter(int32_t(1 + i), CallTrace::step);
+    const gnc_status status = slot.descriptor->estimator_step(slot.instance, &context, &sensors, &own);
+    slots_.trace->leave();
+    if (failed(status)) return {Fault::plugin_failed, &slot};
     keep_declared(own, slot.descriptor->writes_state, estimate_);
     if (!finite(estimate_)) return {Fault::non_finite, &slot};
   }
@@ -108,8 +119,11 @@ TickResult FlightCore::fly(const TickInput& in, const gnc_sensors& sensors, Tick
     PluginSlot& guidance = *slots_.guidance;
     const gnc_context context = context_for(guidance, flight_time_s);
     out.reference = gnc_state{};
-    if (failed(guidance.descriptor->guidance_step(guidance.instance, &context, &feedback, &out.reference)))
-      return {Fault::plugin_failed, &guidance};
+    slots_.trace->enter(0, CallTrace::step);
+    const gnc_status status =
+        guidance.descriptor->guidance_step(guidance.instance, &context, &feedback, &out.reference);
+    slots_.trace->leave();
+    if (failed(status)) return {Fault::plugin_failed, &guidance};
     if (!finite(out.reference)) return {Fault::non_finite, &guidance};
   }
 
@@ -118,14 +132,18 @@ TickResult FlightCore::fly(const TickInput& in, const gnc_sensors& sensors, Tick
                                : *slots_.controller;
   if (previous_controller_ && previous_controller_ != &controller) {
     // Taking over: its integrators and previous errors are from before the other one flew.
+    slots_.trace->enter(index_of(controller), CallTrace::reset);
     controller.descriptor->reset(controller.instance);
+    slots_.trace->leave();
     controller.stepped = false;
   }
   previous_controller_ = &controller;
   const gnc_context context = context_for(controller, flight_time_s);
-  if (failed(controller.descriptor->controller_step(controller.instance, &context, &feedback,
-                                                    &out.reference, &out.command)))
-    return {Fault::plugin_failed, &controller};
+  slots_.trace->enter(index_of(controller), CallTrace::step);
+  const gnc_status status = controller.descriptor->controller_step(
+      controller.instance, &context, &feedback, &out.reference, &out.command);
+  slots_.trace->leave();
+  if (failed(status)) return {Fault::plugin_failed, &controller};
   if (!finite(out.command)) return {Fault::non_finite, &controller};
 
   if (out.command.mode == GNC_COMMAND_MOTORS) {

@@ -66,22 +66,46 @@ struct TickResult {
   const PluginSlot* slot = nullptr;  // the plugin that failed or produced NaN/Inf
 };
 
+// Which plugin function is running, kept up to date by whoever calls one, so that its owner can
+// name the plugin after the fact: a host that caught a C++ exception escaping a plugin, or the
+// parent of a flight forked into a child (the trace then lives in shared memory) after the
+// child crashed or hung. Plugins are numbered in FlightSlots order: guidance 0, navigation
+// 1..n, controller n + 1, recovery_controller n + 2. Volatile: a post-mortem reader must see
+// every store.
+struct CallTrace {
+  enum Call : int32_t { none = 0, init, step, reset, fini };
+  volatile int32_t plugin = -1;  // -1: no plugin function is running
+  volatile int32_t call = none;
+  void enter(int32_t index, Call what) {
+    plugin = index;
+    call = what;
+  }
+  void leave() {
+    call = none;
+    plugin = -1;
+  }
+};
+
 struct FlightSlots {
   PluginSlot* guidance = nullptr;
   PluginSlot* navigation = nullptr;  // navigation_count slots, in order
   uint32_t navigation_count = 0;
   PluginSlot* controller = nullptr;
   PluginSlot* recovery_controller = nullptr;  // optional: the controller flies recovery too
+  CallTrace* trace = nullptr;  // optional: where the core records each plugin call it makes
 };
 
 class FlightCore {
  public:
   // The slots must outlive the core.
   FlightCore(const gnc_vehicle& vehicle, const FlightConfig& config, const FlightSlots& slots);
+  FlightCore(const FlightCore&) = delete;  // it may point at its own trace
+  FlightCore& operator=(const FlightCore&) = delete;
 
   const Mixer& mixer() const { return mixer_; }
   const Calibration& calibration() const { return calibration_; }
   Mode mode() const { return mode_; }
+  const CallTrace& trace() const { return *slots_.trace; }
   // Plugins see time from the end of calibration: the moment flight starts.
   float flight_start_s() const { return config_.calibration_s; }
 
@@ -92,10 +116,12 @@ class FlightCore {
  private:
   TickResult fly(const TickInput& in, const gnc_sensors& sensors, TickOutput& out);
   gnc_context context_for(PluginSlot& slot, float flight_time_s) const;
+  int32_t index_of(const PluginSlot& slot) const;  // CallTrace numbering
 
   Mixer mixer_;
   FlightConfig config_;
   FlightSlots slots_;
+  CallTrace own_trace_;  // slots_.trace when the owner gave none
   Calibration calibration_;
   Supervisor supervisor_;
   Mode mode_;

@@ -28,8 +28,8 @@ namespace {
 
 class HostFlightComputer final : public FlightComputer {
  public:
-  explicit HostFlightComputer(const scenario::Scenario& sc)
-      : vehicle_(sim::to_abi(sc.known_vehicle(), sc.flight.rate_hz)) {
+  HostFlightComputer(const scenario::Scenario& sc, FlightTrace* trace)
+      : vehicle_(sim::to_abi(sc.known_vehicle(), sc.flight.rate_hz)), trace_(trace ? trace : &own_trace_) {
     add(sc.guidance);
     for (const scenario::PluginChoice& n : sc.navigation) add(n);
     add(sc.controller);
@@ -41,7 +41,8 @@ class HostFlightComputer final : public FlightComputer {
     const flight::FlightSlots slots{&instances_.front()->slot(), navigation_.data(),
                                     uint32_t(navigation_.size()),
                                     &instances_[1 + sc.navigation.size()]->slot(),
-                                    sc.recovery_controller ? &instances_.back()->slot() : nullptr};
+                                    sc.recovery_controller ? &instances_.back()->slot() : nullptr,
+                                    &trace_->call};
     core_ = std::make_unique<flight::FlightCore>(vehicle_, flight_config(sc), slots);
     if (!core_->mixer().ok())
       throw Error(fmt::format("{}: [vehicle]: the arm lengths and yaw coefficient give a "
@@ -49,8 +50,29 @@ class HostFlightComputer final : public FlightComputer {
                               sc.file.string()));
   }
 
+  ~HostFlightComputer() override {
+    core_.reset();
+    // Last in, first out, each fini traced as its own call.
+    while (!instances_.empty()) {
+      trace_->call.enter(int32_t(instances_.size() - 1), flight::CallTrace::fini);
+      instances_.pop_back();
+      trace_->call.leave();
+    }
+  }
+
   flight::TickResult step(const flight::TickInput& in, flight::TickOutput& out) override {
-    return core_->step(in, out);
+    trace_->time_s = in.time_s;
+    trace_->ticks = in.tick + 1;
+    try {
+      return core_->step(in, out);
+    } catch (...) {
+      // The core is exception-free: what arrives here escaped the plugin the trace names.
+      const int32_t index = trace_->call.plugin;
+      trace_->call.leave();
+      if (index < 0 || std::size_t(index) >= instances_.size()) throw;
+      instances_[std::size_t(index)]->record_failure(describe_escaped_exception(std::current_exception()));
+      return {flight::Fault::plugin_failed, &instances_[std::size_t(index)]->slot()};
+    }
   }
 
   std::string describe_fault(const flight::TickResult& fault) const override {
@@ -91,10 +113,14 @@ class HostFlightComputer final : public FlightComputer {
 
  private:
   void add(const scenario::PluginChoice& choice) {
+    trace_->call.enter(int32_t(instances_.size()), flight::CallTrace::init);
     instances_.push_back(std::make_unique<PluginInstance>(choice, vehicle_, signals_, mission_));
+    trace_->call.leave();  // not reached when init fails: the error names the plugin itself
   }
 
   gnc_vehicle vehicle_;
+  FlightTrace own_trace_;
+  FlightTrace* trace_;
   SignalTable signals_;
   MissionProgress mission_;
   std::vector<std::unique_ptr<PluginInstance>> instances_;  // guidance, navigation..., controller(s)
@@ -105,8 +131,19 @@ class HostFlightComputer final : public FlightComputer {
 
 }  // namespace
 
-std::unique_ptr<FlightComputer> make_host_flight_computer(const scenario::Scenario& scenario) {
-  return std::make_unique<HostFlightComputer>(scenario);
+std::unique_ptr<FlightComputer> make_host_flight_computer(const scenario::Scenario& scenario,
+                                                          FlightTrace* trace) {
+  return std::make_unique<HostFlightComputer>(scenario, trace);
+}
+
+const scenario::PluginChoice* plugin_choice_at(const scenario::Scenario& sc, int32_t index) {
+  if (index < 0) return nullptr;
+  const std::size_t i = std::size_t(index), n = sc.navigation.size();
+  if (i == 0) return &sc.guidance;
+  if (i <= n) return &sc.navigation[i - 1];
+  if (i == n + 1) return &sc.controller;
+  if (i == n + 2 && sc.recovery_controller) return &*sc.recovery_controller;
+  return nullptr;
 }
 
 }  // namespace gnc::run

@@ -30,11 +30,27 @@ class FlightComputer {
   virtual MissionProgress mission() const { return {}; }
 };
 
+// Where a host flight is, for a post-mortem by whoever holds the trace: which plugin function
+// runs (the core's CallTrace, init and fini included) and the latest flight tick's time. Kept in
+// memory shared with a parent when the flight runs in a child process (gnclab run).
+struct FlightTrace {
+  flight::CallTrace call;
+  volatile float time_s = -1;  // the latest tick's time since power-on; -1 before the first
+  volatile uint32_t ticks = 0;  // flight ticks begun
+};
+
+// The scenario's plugin numbered `index` as CallTrace numbers them (guidance 0, navigation
+// 1..n, controller n + 1, recovery_controller n + 2); null for any other index.
+const scenario::PluginChoice* plugin_choice_at(const scenario::Scenario& scenario, int32_t index);
+
 // The flight core's configuration from a scenario (rates, feedback, calibration, supervisor).
 flight::FlightConfig flight_config(const scenario::Scenario& scenario);
 
 // The flight core with the scenario's plugins, created and initialised here. Throws gnc::Error
-// when a plugin's init fails or the vehicle's mixer is singular.
-std::unique_ptr<FlightComputer> make_host_flight_computer(const scenario::Scenario& scenario);
+// when a plugin's init fails or the vehicle's mixer is singular. A C++ exception escaping a
+// plugin's step or reset ends the flight as that plugin's failure (Fault::plugin_failed), not
+// the program. With a `trace`, every plugin call from init to fini is recorded in it.
+std::unique_ptr<FlightComputer> make_host_flight_computer(const scenario::Scenario& scenario,
+                                                          FlightTrace* trace = nullptr);
 
 }  // namespace gnc::run

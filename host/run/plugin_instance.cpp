@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <cstring>
+#include <exception>
 #include <new>
 
 #include "common/error.hpp"
@@ -23,21 +24,45 @@ PluginInstance::PluginInstance(const scenario::PluginChoice& choice, const gnc_v
   char error[512] = "";
   first_signal_ = signals_.values.size();
   in_init_ = true;
-  const gnc_status status = d.init(memory_, params_.data(), &vehicle, &host_, error, sizeof error);
+  gnc_status status = GNC_FAILED;
+  std::string escaped;  // a C++ exception the plugin let out of its C entry point
+  try {
+    status = d.init(memory_, params_.data(), &vehicle, &host_, error, sizeof error);
+  } catch (...) {
+    escaped = describe_escaped_exception(std::current_exception());
+  }
   in_init_ = false;
   if (GNC_STATUS_FAILED(status)) {
     ::operator delete(memory_, std::align_val_t(d.instance_align));
     memory_ = nullptr;
+    const std::string why = !escaped.empty() ? escaped : error[0] ? error : "(the plugin gave no reason)";
     throw Error(fmt::format("{}: {} '{}': init failed: {}", choice.source.str(), choice.slot,
-                            d.id, error[0] ? error : "(the plugin gave no reason)"));
+                            d.id, why));
   }
   slot_.descriptor = &d;
   slot_.instance = memory_;
 }
 
+std::string describe_escaped_exception(std::exception_ptr e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    return fmt::format("a C++ exception escaped the plugin (it must not cross the C ABI): {}", x.what());
+  } catch (...) {
+    return "a C++ exception of an unknown type escaped the plugin (it must not cross the C ABI)";
+  }
+}
+
+void PluginInstance::record_failure(std::string text) { last_problem_ = std::move(text); }
+
 PluginInstance::~PluginInstance() {
   if (!memory_) return;
-  slot_.descriptor->fini(memory_);
+  try {
+    slot_.descriptor->fini(memory_);
+  } catch (...) {
+    // Nothing to stop at the end of a run, and a destructor must not throw: the memory is
+    // released all the same.
+  }
   ::operator delete(memory_, std::align_val_t(slot_.descriptor->instance_align));
 }
 

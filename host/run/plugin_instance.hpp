@@ -2,6 +2,7 @@
 // signals) and its init/fini, wrapped so a run owns it like any other object.
 #pragma once
 
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,6 +27,9 @@ struct SignalTable {
   std::vector<float> values;
 };
 
+// "a C++ exception escaped the plugin ...: <what()>", for an exception caught at a plugin call.
+std::string describe_escaped_exception(std::exception_ptr e);
+
 class PluginInstance {
  public:
   // Creates and initialises the plugin chosen in `choice`. Throws gnc::Error naming the slot,
@@ -49,6 +53,8 @@ class PluginInstance {
   uint64_t dropped_messages() const { return dropped_messages_; }
   // The newest warning or error, kept whatever the count: why a failing step failed.
   const std::string& last_problem() const { return last_problem_; }
+  // Why a step failed when the plugin could not say it itself (an exception escaped it).
+  void record_failure(std::string text);
   // Calls to set_signal with a handle this instance did not declare (ignored), and the first.
   uint64_t foreign_signal_sets() const { return foreign_signal_sets_; }
   int32_t first_foreign_handle() const { return first_foreign_handle_; }

@@ -79,8 +79,8 @@ bool same_bits(const std::array<double, 4>& a, const std::array<double, 4>& b) {
 
 }  // namespace
 
-RunResult simulate(const scenario::Scenario& sc, LogSink* log) {
-  const std::unique_ptr<FlightComputer> computer = make_host_flight_computer(sc);
+RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightTrace* trace) {
+  const std::unique_ptr<FlightComputer> computer = make_host_flight_computer(sc, trace);
   return simulate(sc, log, *computer);
 }
 

@@ -11,6 +11,8 @@
 
 namespace gnc::run {
 
+struct FlightTrace;
+
 enum class RunStatus { completed, crashed, plugin_failed, non_finite };
 const char* status_name(RunStatus status);
 
@@ -25,8 +27,9 @@ struct RunResult {
 
 // Flies `scenario`, writing one row per flight tick to `log` when it is not null. Throws
 // gnc::Error when the run cannot start (a plugin's init fails); a run that starts always
-// returns, with its status saying how it ended.
-RunResult simulate(const scenario::Scenario& scenario, LogSink* log);
+// returns, with its status saying how it ended. A `trace` records each plugin call and tick
+// (make_host_flight_computer), for a parent process to name a plugin that crashed or hung.
+RunResult simulate(const scenario::Scenario& scenario, LogSink* log, FlightTrace* trace = nullptr);
 
 class FlightComputer;
 struct SignalTable;
