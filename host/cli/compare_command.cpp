@@ -44,6 +44,7 @@ namespace {
 constexpr uint64_t max_seeds = 1'000'000;
 // A run's wall-time limit stays far below what the nanosecond clocks can hold (~292 years).
 constexpr double max_timeout_s = 1e6;
+constexpr double default_timeout_s = 120;
 
 // The CPUs this process may run on (its affinity mask: a cluster job's share, not the machine's).
 unsigned usable_cpus() {
@@ -58,7 +59,7 @@ struct CompareArgs {
   unsigned jobs = usable_cpus();
   std::optional<uint64_t> seed_count;
   std::vector<uint64_t> seed_list;
-  double timeout_s = 120;
+  std::optional<double> timeout_s;  // else the variants' longest wall_time_limit_s, else 120
   bool no_log = false;
   bool resume = false;
 
@@ -122,8 +123,13 @@ int compare(CompareArgs a) {
              plan.variants.size(), plan.monte_carlo.seeds.size(), total, a.jobs, a.output.string());
   compare::Progress progress(total, stderr);
   const compare::InterruptRequests interrupt;
+  double timeout_s = 0;
+  for (const compare::Variant& v : plan.variants)
+    timeout_s = std::max(timeout_s, v.scenario.simulation.wall_time_limit_s.value_or(0));
+  if (a.timeout_s) timeout_s = *a.timeout_s;
+  if (timeout_s == 0) timeout_s = default_timeout_s;
   const std::vector<compare::RunOutcome> runs = compare::run_plan(
-      plan, a.output, {a.jobs, a.timeout_s, [&] { return interrupt.signal() != 0; }}, &progress,
+      plan, a.output, {a.jobs, timeout_s, [&] { return interrupt.signal() != 0; }}, &progress,
       a.resume);
   if (a.resume) {
     const auto kept = std::count_if(runs.begin(), runs.end(), [](const compare::RunOutcome& r) { return r.kept; });
@@ -176,7 +182,8 @@ Action add_compare_command(CLI::App& gnclab) {
       ->delimiter(',')
       ->check(non_negative_integer)
       ->excludes(seeds);
-  cmd->add_option("--timeout", a->timeout_s, "seconds of wall time after which a run is killed (default 120)")
+  cmd->add_option("--timeout", a->timeout_s, "seconds of wall time after which a run is killed (default: the scenarios' longest "
+                  "[simulation] wall_time_limit_s, else 120)")
       ->type_name("S")
       ->check(seconds_up_to(max_timeout_s));
   cmd->add_flag("--no-log", a->no_log,

@@ -4,15 +4,19 @@
 #include <complex>
 #include <algorithm>
 #include <memory>
+#include <csignal>
 #include <optional>
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "common/json.hpp"
 #include "common/text_file.hpp"
+#include "compare/interrupt.hpp"
+#include "compare/isolated.hpp"
 #include "compare/monte_carlo.hpp"
 #include "compare/plan.hpp"
 #include "run/flight_computer.hpp"
+#include "run/outcome.hpp"
 #include "run/run_estimate.hpp"
 #include "run/simulation.hpp"
 #include "lib/lqr/parameters.hpp"
@@ -31,8 +35,12 @@ out/<scenario name>/<variant>/seed_<n> for a variant):
 constexpr const char* run_footer = R"(With --variant and --seed, the very run `gnclab compare` flies for that variant and seed, its
 dispersion draw included (the logs are identical). Without --variant, a scenario with variants
 is refused.
+The flight runs in a child process: a plugin that crashes it (a segfault, an abort) or hangs
+it (--timeout) is named in the message and in metrics.json (status "signal" or "timeout"), with
+the flight time; the log keeps what was flown.
 Exit code 0 when the flight ran to the end, 3 when it ended early (crash, plugin failure,
-NaN), 1 for bad input, 2 for a bad command line.)";
+NaN, a plugin that crashed or hung), 1 for bad input, 2 for a bad command line, 128 + the
+signal when interrupted (130 for Ctrl-C; metrics.json says "interrupted").)";
 
 constexpr const char* check_description = R"(Loads and validates SCENARIO and the plugins it selects (their parameters included, and
 their init run) without flying it; every [[variant]] of a compare scenario too. Prints a
@@ -67,6 +75,7 @@ struct RunArgs {
   std::optional<std::string> variant;
   std::optional<uint64_t> seed;
   bool no_log = false;
+  std::optional<double> timeout_s;
 };
 
 void print_metrics(const run::RunResult& result) {
@@ -85,6 +94,7 @@ void write_metrics_json(const fs::path& file, const scenario::Scenario& sc,
                           {"scenario", sc.file.string()},
                           {"name", sc.name},
                           {"seed", sc.simulation.seed},
+                          {"outcome", run::outcome_id(run::Outcome(int(result.status)))},
                           {"status", run::status_name(result.status)},
                           {"message", result.message},
                           {"end_time_s", json::number(result.end_time_s)},
@@ -126,6 +136,23 @@ OneRun select_run(const RunArgs& a, plugins::Registry& registry) {
           has_variants ? fs::path(chosen->folder) / fmt::format("seed_{}", seed) : fs::path()};
 }
 
+// "No limit", as a duration the steady clock's nanoseconds can hold (31 years).
+constexpr double no_wall_time_limit_s = 1e9;
+
+// Why the flight's process ended without a result, from the trace it left: which plugin was
+// running (slot, id, library, where chosen), in which call, and when.
+std::string describe_lost_flight(const scenario::Scenario& sc, const run::FlightTrace& trace,
+                                 const std::string& how) {
+  constexpr const char* calls[] = {"", "init", "step", "reset", "fini"};
+  const int32_t call = trace.call.call;
+  const std::string when = trace.time_s >= 0 ? fmt::format("at t = {:.4f} s", float(trace.time_s))
+                                             : std::string("before the first flight tick");
+  if (const scenario::PluginChoice* p = run::plugin_choice_at(sc, trace.call.plugin); p && call > 0 && call <= 4)
+    return fmt::format("{} '{}' ({}, chosen at {}) {} in its {} {}", p->slot, p->plugin->descriptor->id,
+                       p->plugin->file.string(), p->source.str(), how, calls[call], when);
+  return fmt::format("the flight's process {} {}, outside any plugin call", how, when);
+}
+
 int run(const RunArgs& a) {
   plugins::Registry registry = default_registry();
   const OneRun one = select_run(a, registry);
@@ -139,27 +166,80 @@ int run(const RunArgs& a) {
   if (ec || !fs::is_directory(out_dir))
     throw Error(fmt::format("cannot create the output folder '{}': {}; choose another with -o",
                             out_dir.string(), ec ? ec.message() : "not a folder"));
+  // Nothing from an earlier run stays beside this one's outputs.
+  fs::remove(out_dir / "metrics.json", ec);
+  fs::remove(out_dir / "log.csv", ec);
 
-  std::unique_ptr<run::CsvLog> log;
-  if (sc.output.log && !a.no_log) {
-    log = std::make_unique<run::CsvLog>(out_dir / "log.csv");
-  } else {
-    fs::remove(out_dir / "log.csv", ec);  // not an earlier run's log beside this run's metrics
-  }
-  const run::RunResult result = run::simulate(sc, log.get());
-  for (const std::string& m : result.plugin_warnings) fmt::print(stderr, "gnclab: {}\n", m);
-  write_metrics_json(out_dir / "metrics.json", sc, result);
-
-  fmt::print("{}{}: {} after {:.3f} s ({} flight ticks)\n", sc.name,
-             a.seed || !one.variant_folder.empty() ? fmt::format(" (seed {})", sc.simulation.seed) : "",
-             run::status_name(result.status), result.end_time_s, result.ticks);
-  print_metrics(result);
-  fmt::print("wrote {}\n", out_dir.string());
-  if (result.status != run::RunStatus::completed) {
+  // The flight runs in a child process, as each of compare's runs does: a plugin that crashes,
+  // aborts or hangs ends that process, and this one names it and still writes metrics.json.
+  const compare::Shared<run::FlightTrace> trace;
+  auto fly = [&](std::size_t) -> std::string {
+    std::unique_ptr<run::CsvLog> log;
+    if (sc.output.log && !a.no_log) log = std::make_unique<run::CsvLog>(out_dir / "log.csv");
+    const run::RunResult result = run::simulate(sc, log.get(), trace.get());
+    log.reset();
+    for (const std::string& m : result.plugin_warnings) fmt::print(stderr, "gnclab: {}\n", m);
+    write_metrics_json(out_dir / "metrics.json", sc, result);
+    fmt::print("{}{}: {} after {:.3f} s ({} flight ticks)\n", sc.name,
+               a.seed || !one.variant_folder.empty() ? fmt::format(" (seed {})", sc.simulation.seed) : "",
+               run::status_name(result.status), result.end_time_s, result.ticks);
+    print_metrics(result);
+    fmt::print("wrote {}\n", out_dir.string());
+    if (result.status == run::RunStatus::completed) return "ok";
     fmt::print(stderr, "gnclab: the flight ended early: {}\n", result.message);
-    return exit_codes::run_stopped;
+    return "stopped";
+  };
+  const std::optional<double> limit_s = a.timeout_s ? a.timeout_s : sc.simulation.wall_time_limit_s;
+  const compare::InterruptRequests interrupt;
+  compare::ChildExit exit;
+  compare::run_isolated(1, fly,
+                        {1, limit_s.value_or(no_wall_time_limit_s),
+                         [&] { return interrupt.signal() != 0; }},
+                        [&](std::size_t, compare::ChildExit&& e) { exit = std::move(e); });
+
+  if (exit.how == compare::ChildExit::How::exited && exit.code == 0)
+    return exit.output == "ok" ? exit_codes::ok : exit_codes::run_stopped;
+  if (exit.how == compare::ChildExit::How::exited && exit.code == 1) throw Error(exit.output);
+
+  run::Outcome outcome = run::Outcome::error;
+  std::string how;
+  switch (exit.how) {
+    case compare::ChildExit::How::timed_out:
+      outcome = run::Outcome::timed_out;
+      how = fmt::format("hung (no result after {:g} s of wall time; raise --timeout or [simulation] "
+                        "wall_time_limit_s if the run is just slow)",
+                        *limit_s);
+      break;
+    case compare::ChildExit::How::signalled:
+      outcome = exit.code == SIGKILL ? run::Outcome::killed : run::Outcome::signalled;
+      how = fmt::format("crashed with {}", compare::signal_description(exit.code));
+      if (exit.code == SIGKILL) how = "was killed from outside (SIGKILL: the OOM killer, kill -9)";
+      break;
+    case compare::ChildExit::How::stopped:
+      outcome = run::Outcome::interrupted;
+      how = fmt::format("was stopped by {}", compare::signal_description(interrupt.signal()));
+      break;
+    case compare::ChildExit::How::exited:
+      how = fmt::format("exited with code {} (a plugin called exit?)", exit.code);
+      break;
   }
-  return exit_codes::ok;
+  const std::string message = describe_lost_flight(sc, *trace, how);
+  const json::Json doc = {{"schema_version", run::metrics_schema_version},
+                          {"scenario", sc.file.string()},
+                          {"name", sc.name},
+                          {"seed", sc.simulation.seed},
+                          {"outcome", run::outcome_id(outcome)},
+                          {"status", run::outcome_label(outcome)},
+                          {"message", message},
+                          {"end_time_s", json::number(std::max(0.0f, float(trace->time_s)))},
+                          {"ticks", uint32_t(trace->ticks)},
+                          {"metrics", json::Json::object()}};
+  write_text_file(out_dir / "metrics.json", json::dump(doc));
+  const bool logged = sc.output.log && !a.no_log && fs::exists(out_dir / "log.csv");
+  fmt::print(stderr, "gnclab: the flight ended early: {}{}\nwrote {}\n", message,
+             logged ? "; log.csv holds the flight up to then" : "", out_dir.string());
+  if (outcome == run::Outcome::interrupted) return 128 + interrupt.signal();  // as the shell reports it
+  return exit_codes::run_stopped;
 }
 
 
@@ -195,7 +275,7 @@ void print_lqr_design(const scenario::PluginChoice& choice, const gnc_vehicle& v
 
 
 int check(const fs::path& scenario_file, bool design) {
-  const RunArgs a{scenario_file, {}, {}, {}, false};
+  const RunArgs a{scenario_file, {}, {}, {}, false, {}};
   plugins::Registry registry = default_registry();
   const compare::Plan plan = compare::load_plan({a.scenario}, std::nullopt, registry);
   for (const compare::Variant& variant : plan.variants) {
@@ -247,6 +327,11 @@ Action add_run_command(CLI::App& gnclab) {
       ->type_name("N")
       ->check(non_negative_integer);
   cmd->add_flag("--no-log", a->no_log, "no log.csv (as [output] log = false): metrics only");
+  cmd->add_option("--timeout", a->timeout_s,
+                  "seconds of wall time after which the flight is stopped as hung (default: "
+                  "[simulation] wall_time_limit_s, else none)")
+      ->type_name("SECONDS")
+      ->check(seconds_up_to(scenario::max_wall_time_limit_s));
   return [a] { return run(*a); };
 }
 

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <poll.h>
 #include <stdexcept>
+#include <sys/mman.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -246,6 +247,15 @@ std::size_t run_isolated(std::size_t count, const std::function<std::string(std:
   }
   return next;
 }
+
+void* map_shared(std::size_t size) {
+  void* memory = ::mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (memory == MAP_FAILED)
+    throw Error(fmt::format("cannot map memory shared with a run's process: {}", std::strerror(errno)));
+  return memory;
+}
+
+void unmap_shared(void* memory, std::size_t size) { ::munmap(memory, size); }
 
 std::string signal_description(int signal) {
   const char* abbreviation = sigabbrev_np(signal);

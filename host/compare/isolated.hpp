@@ -6,7 +6,9 @@
 
 #include <cstddef>
 #include <functional>
+#include <new>
 #include <string>
+#include <type_traits>
 
 namespace gnc::compare {
 
@@ -39,6 +41,29 @@ std::size_t run_isolated(std::size_t count, const std::function<std::string(std:
                   const Isolation& limits,
                   const std::function<void(std::size_t, ChildExit&&)>& finished,
                   const std::function<void()>& idle = {});
+
+// Memory for one T shared with every child forked after it (an anonymous MAP_SHARED mapping):
+// what a child writes there, the parent reads after the child has ended, however it ended. T
+// must be trivially copyable (no pointers into either process).
+void* map_shared(std::size_t size);  // throws gnc::Error when the mapping fails
+void unmap_shared(void* memory, std::size_t size);
+
+template <class T>
+class Shared {
+  static_assert(std::is_trivially_copyable_v<T>);
+
+ public:
+  Shared() : value_(new (map_shared(sizeof(T))) T{}) {}
+  ~Shared() { unmap_shared(value_, sizeof(T)); }
+  Shared(const Shared&) = delete;
+  Shared& operator=(const Shared&) = delete;
+  T& operator*() const { return *value_; }
+  T* operator->() const { return value_; }
+  T* get() const { return value_; }
+
+ private:
+  T* value_;
+};
 
 // "SIGSEGV (Segmentation fault)".
 std::string signal_description(int signal);

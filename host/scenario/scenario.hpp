@@ -25,6 +25,7 @@ namespace gnc::scenario {
 // class lasts; the flight core's float time still resolves 0.24 ms there, 3 % of the 8.4 ms
 // flight period. Also the bound of `gnclab firmware sitl|pil --duration`.
 constexpr double max_duration_s = 3600;
+constexpr double max_wall_time_limit_s = 1e6;  // about 11.6 days
 
 // Where something was written in a scenario file.
 struct Source {
@@ -62,6 +63,9 @@ struct Simulation {
   Feedback feedback = Feedback::truth;
   bool noisy = false;  // every sensor and the motors noisy (each may override), else ideal
   double crash_speed_m_s = 2.0;
+  // Wall time after which the run's process is stopped as hung (gnclab run, compare); none
+  // given: compare's default, and no limit for gnclab run. --timeout overrides it.
+  std::optional<double> wall_time_limit_s;
 };
 
 // A sensor or noise model switched to its ideal (noise-free) form.

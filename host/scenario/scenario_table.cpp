@@ -28,7 +28,7 @@ constexpr Range up_to(double max) { return Range{0, max, true}; }
 
 Simulation read_simulation(const Section& section) {
   section.check_keys({"duration_s", "seed", "dynamics", "attitude", "physics_rate_hz", "ground",
-                      "feedback", "noise", "crash_speed_m_s"},
+                      "feedback", "noise", "crash_speed_m_s", "wall_time_limit_s"},
                      "unknown key");
   Simulation simulation;
   if (!section.find("duration_s"))
@@ -55,6 +55,7 @@ Simulation read_simulation(const Section& section) {
   simulation.crash_speed_m_s =
       section.number("crash_speed_m_s", positive).value_or(simulation.crash_speed_m_s);
   if (auto noise = section.choice("noise", {"ideal", "noisy"})) simulation.noisy = *noise == "noisy";
+  simulation.wall_time_limit_s = section.number("wall_time_limit_s", Range{0, max_wall_time_limit_s, true});
   return simulation;
 }
 

@@ -96,6 +96,8 @@ cli_error(usage_negative_seed 2 "^gnclab run: --seed: expected a whole number >=
 cli_error(usage_seeds_and_seed_list 2 "^gnclab compare: --seeds excludes --seed-list" COMMAND compare scenarios/demo/hover_waypoints.toml --seeds 2 --seed-list 1,2)
 cli_error(usage_seeds_over_the_maximum 2 "^gnclab compare: --seeds: Value 1000000000 not in range 1 to 1000000" COMMAND compare scenarios/demo/hover_waypoints.toml --seeds 1000000000)
 cli_error(usage_timeout_overflow 2 "^gnclab compare: --timeout: expected seconds > 0 and at most 1e\\+06, got '1e10'" COMMAND compare scenarios/demo/hover_waypoints.toml --timeout 1e10)
+cli_error(usage_run_timeout_zero 2 "^gnclab run: --timeout: expected seconds > 0 and at most 1e\\+06, got '0'" COMMAND run scenarios/demo/hover_waypoints.toml --timeout 0)
+cli_error(wall_time_limit_zero 1 "wall_time_limit_zero\\.toml:6:21: simulation\\.wall_time_limit_s: " COMMAND check ${t}/wall_time_limit_zero.toml)
 cli_error(usage_duration_infinite 2 "^gnclab firmware sitl: --duration: expected seconds > 0 and at most 3600, got 'inf'" COMMAND firmware sitl scenarios/demo/hover_waypoints.toml --duration inf)
 
 # --help for every command, generated from the same definitions as the parser.

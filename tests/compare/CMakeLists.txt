@@ -3,6 +3,11 @@
 gnc_label_tests(quick)
 set(fixtures "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 gnc_add_plugin(compare_misbehaving SOURCES fixtures/misbehaving.cpp OUTPUT_DIRECTORY "${fixtures}")
+# Written against the C ABI without gnclab/plugin.hpp, so its exceptions reach the host.
+add_library(compare_throwing MODULE fixtures/throwing.cpp)
+target_link_libraries(compare_throwing PRIVATE gnclab::plugin_api)
+set_target_properties(compare_throwing PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${fixtures}"
+  CXX_VISIBILITY_PRESET hidden)
 
 gnc_add_test(test_compare
   SOURCES merge_test.cpp monte_carlo_test.cpp plan_test.cpp isolated_test.cpp summary_test.cpp
@@ -15,7 +20,7 @@ target_compile_definitions(test_compare PRIVATE
 foreach(case identical_seeds_give_identical_metrics metrics_independent_of_jobs_and_other_variants
     file_variants_and_seed_list isolates_segfault_hang_and_nan interrupted_compare_summarises_what_flew
     shipped_scenarios_run run_flies_one_compare_run_alone no_log_writes_metrics_only
-    resume_flies_only_what_is_missing)
+    resume_flies_only_what_is_missing run_names_the_plugin_that_crashed_hung_or_threw)
   add_test(NAME compare.${case} COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py" ${case}
            WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
   set_tests_properties(compare.${case} PROPERTIES ENVIRONMENT
@@ -41,6 +46,7 @@ compare_error(output_folder_not_writable 1 "cannot create the output folder '/pr
   COMMAND ${s}/identical.toml -o /proc/gnclab_cannot_write_here)
 compare_error(duplicate_variant_names 1 "two variants are named 'a'" COMMAND ${s}/identical.toml ${s}/identical.toml -o ${o})
 compare_error(missing_scenario 2 "gnclab compare: missing SCENARIO" COMMAND -o ${o})
+compare_error(timeout_not_a_number 2 "^gnclab compare: --timeout: " COMMAND ${s}/identical.toml --timeout soon -o ${o})
 compare_error(unknown_option 2 "unknown option '--fast'" COMMAND ${s}/identical.toml --fast)
 add_test(NAME compare.help COMMAND gnclab compare --help)
 set_tests_properties(compare.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab compare")

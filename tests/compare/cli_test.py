@@ -358,6 +358,56 @@ def check_honest_summary(folder):
     return failed
 
 
+def run_names_the_plugin_that_crashed_hung_or_threw():
+    """gnclab run flies in a child process: a controller that crashes, aborts, hangs, is killed or
+    throws at t = 1 s is named (slot, id, call, time) on stderr and in metrics.json, exit 3, and
+    the log keeps the flight up to then. One that throws from init is an init error (exit 1)."""
+    scenario = f"{SCENARIOS}/lost_flight.toml"
+    expected = {  # variant: (outcome, words of the message)
+        "segfault": ("signal", ["controller 'test.segfault_after_1s'", "SIGSEGV", "in its step at t = 1.0"]),
+        "abort": ("signal", ["controller 'test.abort_after_1s'", "SIGABRT", "in its step at t = 1.0"]),
+        "hang": ("timeout", ["controller 'test.hang_after_1s'", "no result after 2 s", "in its step at t = 1.0"]),
+        "killed": ("killed", ["controller 'test.killed_after_1s'", "SIGKILL", "in its step at t = 1.0"]),
+        "throw": ("plugin_failed", ["test.throw_after_1s", "gain schedule index 7 out of range"]),
+    }
+    for variant, (outcome, words) in expected.items():
+        folder = f"{OUT}/{variant}"
+        os.makedirs(folder)
+        with open(f"{folder}/metrics.json", "w") as f:  # an earlier run's, which must not survive
+            json.dump({"outcome": "completed"}, f)
+        r = subprocess.run([GNCLAB, "run", scenario, "--variant", variant, "--seed", "1", "-o", folder],
+                           capture_output=True, text=True)
+        if r.returncode != 3 or "the flight ended early" not in r.stderr:
+            fail(f"{variant}: exit {r.returncode}, expected 3\n{r.stdout}\n{r.stderr}")
+        with open(f"{folder}/metrics.json") as f:
+            metrics = json.load(f)
+        if metrics["outcome"] != outcome:
+            fail(f"{variant}: metrics.json outcome {metrics['outcome']}, expected {outcome}: {metrics}")
+        for w in words:
+            if w not in metrics["message"] or w not in r.stderr:
+                fail(f"{variant}: '{w}' is not in the message\n{metrics['message']}\n{r.stderr}")
+        if not 0.99 <= metrics["end_time_s"] <= 1.01 or metrics["ticks"] < 100:
+            fail(f"{variant}: metrics.json says it ended at t = {metrics['end_time_s']} s after "
+                 f"{metrics['ticks']} ticks, not at 1 s")
+        if variant == "killed":
+            continue  # SIGKILL cannot be caught: its log holds what was written before it
+        with open(f"{folder}/log.csv") as f:
+            lines = [line for line in f.read().split("\n") if line]
+        last_t = float(lines[-1].split(",")[0])
+        if not 0.95 <= last_t <= 1.0:
+            fail(f"{variant}: its log ends at t = {last_t} s, not at the fault at 1 s")
+    r = subprocess.run([GNCLAB, "run", scenario, "--variant", "throw_in_init", "--seed", "1", "-o", f"{OUT}/init"],
+                       capture_output=True, text=True)
+    if (r.returncode != 1 or "controller 'test.throw_in_init'" not in r.stderr or
+            "init's table is missing" not in r.stderr):
+        fail(f"throw_in_init: exit {r.returncode}, expected 1 naming the plugin and the exception\n{r.stderr}")
+    # --timeout overrides the scenario's limit.
+    r = subprocess.run([GNCLAB, "run", scenario, "--variant", "hang", "--seed", "1", "--timeout", "1.5",
+                        "-o", f"{OUT}/hang_option"], capture_output=True, text=True)
+    if r.returncode != 3 or "no result after 1.5 s" not in r.stderr:
+        fail(f"hang with --timeout 1.5: exit {r.returncode}\n{r.stderr}")
+
+
 def shipped_scenarios_run():
     """Each shipped compare with few seeds: it runs, and its summaries are honest about failures.
     The failures themselves are not pinned (the plant changes): the test counts the runs' own."""
