@@ -8,6 +8,9 @@ target_compile_features(gnclab_plugin_api INTERFACE cxx_std_20)
 set_target_properties(gnclab_plugin_api PROPERTIES EXPORT_NAME plugin_api)
 
 include(cmake/gnclabPlugin.cmake)
+# In this tree, the gnclab being built indexes the plugins built beside it.
+set_property(GLOBAL PROPERTY gnclab_executable "$<TARGET_FILE:gnclab>")
+set_property(GLOBAL PROPERTY gnclab_executable_target gnclab)
 
 include(CMakePackageConfigHelpers)
 set(config_dir "${CMAKE_INSTALL_LIBDIR}/cmake/gnclab")

@@ -9,7 +9,7 @@ function(gnc_add_builtin_plugin name)
   set_property(GLOBAL APPEND PROPERTY GNCLAB_BUILTIN_PLUGINS ${name})  # firmware's static catalog
   target_link_libraries(${name} PRIVATE gnclab_plugins_lib)
   target_link_libraries(${name}_static PUBLIC gnclab_plugins_lib)
-  install(TARGETS ${name} LIBRARY DESTINATION "${GNCLAB_PLUGIN_DIR_NAME}")
+  gnc_install_plugin(${name} DESTINATION "${GNCLAB_PLUGIN_DIR_NAME}")
 endfunction()
 
 gnc_add_builtin_plugin(gnc_guidance SOURCES

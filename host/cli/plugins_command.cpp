@@ -2,12 +2,20 @@
 #include <fmt/ranges.h>
 
 #include "cli/commands.hpp"
+#include "common/error.hpp"
 #include "common/json.hpp"
+#include "common/text_file.hpp"
+#include "plugins/manifest.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <memory>
+#include <optional>
 
 namespace gnc::cli {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -110,6 +118,26 @@ json::Json default_json(const gnc_param_spec& p) {
   }
 }
 
+// What the library's manifest records ("" for a plugin compiled into gnclab or a library
+// loaded without one).
+std::optional<plugins::Manifest> manifest_of(const plugins::Plugin& plugin) {
+  if (!plugin.library) return std::nullopt;
+  try {
+    return plugins::read_manifest(plugins::manifest_path(plugin.file));
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+}
+std::string library_sha256(const plugins::Plugin& plugin) {
+  const auto m = manifest_of(plugin);
+  const plugins::ManifestTarget* host = m ? m->target("host") : nullptr;
+  return host ? host->sha256 : "";
+}
+std::string sources_sha256(const plugins::Plugin& plugin) {
+  const auto m = manifest_of(plugin);
+  return m ? m->sources_sha256 : "";
+}
+
 void print_json(const std::vector<const plugins::Plugin*>& all) {
   json::Json plugins = json::Json::array();
   for (const plugins::Plugin* plugin : all) {
@@ -135,6 +163,8 @@ void print_json(const std::vector<const plugins::Plugin*>& all) {
                        {"description", d.description},
                        {"file", plugin->file.string()},
                        {"abi", fmt::format("{}.{}", GNC_ABI_MAJOR, plugin->abi_minor)},
+                       {"library_sha256", library_sha256(*plugin)},
+                       {"sources_sha256", sources_sha256(*plugin)},
                        {"writes_state", d.writes_state},
                        {"parameters", std::move(params)}});
   }
@@ -143,14 +173,81 @@ void print_json(const std::vector<const plugins::Plugin*>& all) {
 
 }  // namespace
 
+struct IndexArgs {
+  std::vector<fs::path> paths;
+  std::vector<fs::path> sources;
+  std::string flags;
+};
+
+// Loads each library named (or each *.so in each folder named), checks it as the host does,
+// and writes its manifest beside it; a library that fails is named and loses any manifest it
+// had, and the others are indexed all the same.
+int index_command(const IndexArgs& a) {
+  std::vector<fs::path> libraries;
+  std::error_code ec;
+  for (const fs::path& path : a.paths) {
+    if (fs::is_directory(path, ec)) {
+      std::vector<fs::path> found;
+      for (const fs::directory_entry& e : fs::directory_iterator(path))
+        if (e.path().extension() == ".so" && !e.is_directory(ec)) found.push_back(e.path());
+      std::sort(found.begin(), found.end());
+      libraries.insert(libraries.end(), found.begin(), found.end());
+    } else if (fs::exists(path, ec)) {
+      libraries.push_back(path);
+    } else {
+      throw Error(fmt::format("'{}' does not exist; give plugin libraries (.so) or folders holding them",
+                              path.string()));
+    }
+  }
+  if (!a.sources.empty() && libraries.size() != 1)
+    throw UsageError{"--sources describes one library: give exactly one library file with it"};
+  const std::string sources = a.sources.empty() ? "" : plugins::sources_sha256(a.sources, a.flags);
+  int failed = 0;
+  for (const fs::path& library : libraries) {
+    try {
+      const plugins::Manifest m = plugins::inspect_library(library, sources);
+      write_text_file(plugins::manifest_path(library), plugins::to_json(m));
+      std::vector<std::string> ids;
+      for (const plugins::ManifestPlugin& p : m.plugins) ids.push_back(p.id);
+      fmt::print("indexed {}: {}\n", library.string(), fmt::join(ids, ", "));
+    } catch (const Error& e) {
+      fs::remove(plugins::manifest_path(library), ec);  // no manifest vouches for a library that fails
+      fmt::print(stderr, "gnclab: error: {}\n", e.what());
+      ++failed;
+    }
+  }
+  if (failed && libraries.size() > 1)
+    fmt::print(stderr, "gnclab: {} of {} libraries not indexed (see above); the rest were\n", failed,
+               libraries.size());
+  return failed ? exit_codes::error : exit_codes::ok;
+}
+
 Action add_plugins_command(CLI::App& gnclab) {
   CLI::App* cmd = gnclab.add_subcommand("plugins", "list every plugin found, with its parameters");
   cmd->footer(
       "Lists every plugin found (built-in folder, GNC_PLUGIN_PATH): id, kind, version, file, and each\n"
-      "parameter with its type, default, unit, range and help.");
+      "parameter with its type, default, unit, range and help. Only indexed libraries are used:\n"
+      "`gnclab plugins index` writes the manifest that indexes one (gnc_add_plugin() runs it).");
   auto as_json = std::make_shared<bool>(false);
   cmd->add_flag("--json", *as_json, "the same as JSON: {\"schema_version\": N, \"plugins\": [...]}");
-  return [as_json] {
+
+  CLI::App* index = cmd->add_subcommand("index", "check plugin libraries and write the manifest beside each");
+  index->footer(
+      "Loads each library (this runs its code: index only libraries you trust), checks its ABI, layout\n"
+      "and descriptors as gnclab does, and writes <name>.manifest.json beside <name>.so: the plugins\n"
+      "it provides, its ABI and the SHA-256 of the library (and, with --sources, of its sources and\n"
+      "flags). gnclab then finds the library's plugins without loading it, and loads it only when a\n"
+      "scenario selects one of them. Index again after rebuilding a library by hand; gnc_add_plugin()\n"
+      "does it after every build. Exit code 1 when a library could not be indexed (it is named).");
+  auto i = std::make_shared<IndexArgs>();
+  index->add_option("PATH", i->paths, "plugin libraries (.so), or folders of them")->required();
+  index->add_option("--sources", i->sources, "the library's source files, for the manifest's sources_sha256")
+      ->type_name("FILE...");
+  index->add_option("--flags", i->flags, "the compiler and flags the sources were built with (with --sources)")
+      ->type_name("TEXT");
+
+  return [as_json, i, index] {
+    if (index->parsed()) return index_command(*i);
     const plugins::Registry registry = default_registry();
     const std::vector<const plugins::Plugin*> all = registry.all();
     if (*as_json) print_json(all);

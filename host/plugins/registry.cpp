@@ -14,6 +14,7 @@
 
 #include "common/error.hpp"
 #include "core/signal_name.hpp"
+#include "common/version.hpp"
 #include "plugins/abi_layouts.hpp"
 
 namespace gnc::plugins {
@@ -158,14 +159,26 @@ void check_descriptor(const gnc_plugin_descriptor* d, uint32_t index, const std:
   if (d->writes_state >> GNC_STATE_COUNT) fail("writes_state has bits beyond the 12 state fields");
 }
 
-}  // namespace
-
-void Registry::add_static(const gnc_plugin_descriptor* descriptor, const std::string& origin) {
-  check_descriptor(descriptor, 0, origin, GNC_ABI_MINOR);
-  plugins_.push_back(Plugin{descriptor, fs::path(origin), nullptr});
+// The ABI version check, from the library's entry or its manifest: one message either way.
+void check_abi_version(uint32_t major, uint32_t minor, const std::string& origin) {
+  const bool newer = major > GNC_ABI_MAJOR || (major == GNC_ABI_MAJOR && minor > GNC_ABI_MINOR);
+  if (major != GNC_ABI_MAJOR || minor > GNC_ABI_MINOR)
+    throw Error(fmt::format("{}: plugin ABI {}.{} is not compatible with this host's ABI {}.{} "
+                            "(needs the same major and a minor <= {}); {}",
+                            origin, major, minor, GNC_ABI_MAJOR, GNC_ABI_MINOR, GNC_ABI_MINOR,
+                            newer ? fmt::format("the plugin is newer: upgrade gnclab to one with ABI {}.{} or later",
+                                                major, minor)
+                                  : "rebuild the plugin against this gnclab's plugin_api headers"));
 }
 
-void Registry::add_library(const fs::path& file) {
+// A library loaded and checked: its entry, layout and every descriptor.
+struct OpenedLibrary {
+  std::shared_ptr<LoadedLibrary> library;
+  const gnc_plugin_entry* entry = nullptr;
+  std::vector<const gnc_plugin_descriptor*> descriptors;
+};
+
+OpenedLibrary open_library(const fs::path& file) {
   const std::string origin = file.string();
   // Look for the entry symbol before loading, so a library that is not a plugin never runs code.
   {
@@ -192,24 +205,16 @@ void Registry::add_library(const fs::path& file) {
                             "gnc_add_plugin() or remove it from the plugin folder",
                             origin, GNC_ENTRY_SYMBOL));
 
-  auto loaded = std::make_shared<LoadedLibrary>();
+  OpenedLibrary opened{std::make_shared<LoadedLibrary>(), nullptr, {}};
   try {
     namespace mode = boost::dll::load_mode;
-    loaded->library.load(boost::dll::fs::path(origin), mode::rtld_now | mode::rtld_local);
+    opened.library->library.load(boost::dll::fs::path(origin), mode::rtld_now | mode::rtld_local);
   } catch (const std::exception& e) {
     throw Error(fmt::format("{}: failed to load: {}", origin, e.what()));
   }
-  const auto& entry = loaded->library.get<const gnc_plugin_entry>(GNC_ENTRY_SYMBOL);
-  const bool newer = entry.abi_major > GNC_ABI_MAJOR ||
-                     (entry.abi_major == GNC_ABI_MAJOR && entry.abi_minor > GNC_ABI_MINOR);
-  if (entry.abi_major != GNC_ABI_MAJOR || entry.abi_minor > GNC_ABI_MINOR)
-    throw Error(fmt::format("{}: plugin ABI {}.{} is not compatible with this host's ABI {}.{} "
-                            "(needs the same major and a minor <= {}); {}",
-                            origin, entry.abi_major, entry.abi_minor, GNC_ABI_MAJOR, GNC_ABI_MINOR,
-                            GNC_ABI_MINOR,
-                            newer ? fmt::format("the plugin is newer: upgrade gnclab to one with ABI {}.{} or later",
-                                                entry.abi_major, entry.abi_minor)
-                                  : "rebuild the plugin against this gnclab's plugin_api headers"));
+  const auto& entry = opened.library->library.get<const gnc_plugin_entry>(GNC_ENTRY_SYMBOL);
+  opened.entry = &entry;
+  check_abi_version(entry.abi_major, entry.abi_minor, origin);
   if (entry.struct_size != published_layouts[entry.abi_minor].entry)
     throw Error(fmt::format("{}: gnc_plugin_entry struct_size is {}, expected {} (ABI 1.{}); rebuild "
                             "the plugin against this gnclab's plugin_api headers",
@@ -219,16 +224,75 @@ void Registry::add_library(const fs::path& file) {
     throw Error(fmt::format("{}: entry has no plugin_count/plugin_at functions", origin));
 
   const uint32_t count = entry.plugin_count();
-  std::vector<Plugin> found;
   for (uint32_t i = 0; i < count; ++i) {
     const gnc_plugin_descriptor* d = entry.plugin_at(i);
     check_descriptor(d, i, origin, entry.abi_minor);
-    for (const Plugin& p : found)
-      if (std::strcmp(p.descriptor->id, d->id) == 0)
+    for (const gnc_plugin_descriptor* other : opened.descriptors)
+      if (std::strcmp(other->id, d->id) == 0)
         throw Error(fmt::format("{}: plugin id '{}' appears twice in this library", origin, d->id));
-    found.push_back(Plugin{d, file, loaded, entry.abi_minor});
+    opened.descriptors.push_back(d);
   }
-  plugins_.insert(plugins_.end(), found.begin(), found.end());
+  return opened;
+}
+
+Manifest manifest_of(const OpenedLibrary& opened, const fs::path& file, std::string sources_sha256) {
+  Manifest m;
+  m.gnclab_version = fmt::format("{} (git {})", gnc::version, gnc::git_revision);
+  m.abi_major = opened.entry->abi_major;
+  m.abi_minor = opened.entry->abi_minor;
+  m.layout = opened.entry->layout;
+  for (const gnc_plugin_descriptor* d : opened.descriptors)
+    m.plugins.push_back({d->id, d->kind, d->name, d->version, d->description});
+  m.sources_sha256 = std::move(sources_sha256);
+  m.targets.push_back({"host", file.filename().string(), file_sha256(file)});
+  return m;
+}
+
+// Why a library's manifest cannot index it ("" when it can): missing, unreadable, for another
+// file, stale (the library changed since), or of an ABI this host cannot load.
+std::string manifest_problem(const fs::path& library, const fs::path& folder, std::optional<Manifest>& manifest) {
+  const fs::path file = manifest_path(library);
+  const std::string index = fmt::format("run `gnclab plugins index {}`", folder.string());
+  std::error_code ec;
+  if (!fs::exists(file, ec))
+    return fmt::format("{}: no manifest ({}); gnclab loads only indexed libraries: {} once to check it "
+                       "and write one (gnc_add_plugin() does this after each build)",
+                       library.string(), file.filename().string(), index);
+  try {
+    manifest = read_manifest(file);
+    const ManifestTarget* host = manifest->target("host");
+    if (!host || host->file != library.filename().string())
+      return fmt::format("{}: is not the library {} describes: {} again", library.string(), file.string(), index);
+    if (file_sha256(library) != host->sha256)
+      return fmt::format("{}: changed since it was indexed (its SHA-256 is not the one {} records): {} again",
+                         library.string(), file.filename().string(), index);
+    check_abi_version(manifest->abi_major, manifest->abi_minor, library.string());
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+Manifest inspect_library(const fs::path& file, std::string sources_sha256) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    throw Error(fmt::format("{}: not a regular file; give a plugin library (.so)", file.string()));
+  return manifest_of(open_library(file), file, std::move(sources_sha256));
+}
+
+void Registry::add_static(const gnc_plugin_descriptor* descriptor, const std::string& origin) {
+  check_descriptor(descriptor, 0, origin, GNC_ABI_MINOR);
+  entries_.push_back(std::make_unique<Entry>(Entry{Plugin{descriptor, fs::path(origin), nullptr}, descriptor->id,
+                                                   descriptor->kind, no_library}));
+}
+
+void Registry::add_library(const fs::path& file) {
+  const OpenedLibrary opened = open_library(file);
+  for (const gnc_plugin_descriptor* d : opened.descriptors)
+    entries_.push_back(std::make_unique<Entry>(
+        Entry{Plugin{d, file, opened.library, opened.entry->abi_minor}, d->id, d->kind, no_library}));
 }
 
 void Registry::add_folder(const fs::path& folder) {
@@ -246,20 +310,49 @@ void Registry::add_folder(const fs::path& folder) {
   std::sort(libraries.begin(), libraries.end());  // deterministic order, whatever the filesystem
   for (const fs::path& library : libraries) {
     SkippedLibrary skip{library, ""};
-    // Only regular files are opened: a FIFO named x.so would block the open forever.
-    if (!fs::is_regular_file(library, ec)) {
+    std::optional<Manifest> manifest;
+    // Only regular files are read: a FIFO named x.so would block the open forever.
+    if (!fs::is_regular_file(library, ec))
       skip.reason = fmt::format("{}: not a regular file; remove it from the plugin folder", library.string());
-    } else {
-      try {
-        add_library(library);
-        continue;
-      } catch (const Error& e) {
-        skip.reason = e.what();
-      }
+    else
+      skip.reason = manifest_problem(library, folder, manifest);
+    if (skip.reason.empty()) {
+      // Indexed, not loaded: its code runs only when one of its plugins is selected.
+      libraries_.push_back({library, nullptr});
+      for (const ManifestPlugin& p : manifest->plugins)
+        entries_.push_back(std::make_unique<Entry>(
+            Entry{Plugin{nullptr, library, nullptr, manifest->abi_minor}, p.id, p.kind, libraries_.size() - 1}));
+      continue;
     }
-    skipped_.push_back(skip);
-    if (on_skip_) on_skip_(skipped_.back());
+    skip_library(std::move(skip));
   }
+}
+
+void Registry::skip_library(SkippedLibrary skip) const {
+  skipped_.push_back(std::move(skip));
+  if (on_skip_) on_skip_(skipped_.back());
+}
+
+void Registry::load(std::size_t index) const {
+  IndexedLibrary& library = libraries_[index];
+  if (library.loaded) return;
+  const OpenedLibrary opened = open_library(library.file);
+  std::vector<Entry*> listed;
+  for (const std::unique_ptr<Entry>& e : entries_)
+    if (e->library == index) listed.push_back(e.get());
+  for (Entry* e : listed) {
+    const auto d = std::find_if(opened.descriptors.begin(), opened.descriptors.end(),
+                                [&](const gnc_plugin_descriptor* d) { return e->id == d->id && e->kind == d->kind; });
+    if (d == opened.descriptors.end() || opened.descriptors.size() != listed.size())
+      throw Error(fmt::format("{}: does not provide what its manifest lists ({} '{}' among {} plugins, the "
+                              "library has {}): run `gnclab plugins index {}` again",
+                              library.file.string(), kind_name(e->kind), e->id, listed.size(),
+                              opened.descriptors.size(), library.file.parent_path().string()));
+    e->plugin.descriptor = *d;
+    e->plugin.library = opened.library;
+    e->plugin.abi_minor = opened.entry->abi_minor;
+  }
+  library.loaded = opened.library;
 }
 
 std::string Registry::search_summary() const {
@@ -277,39 +370,56 @@ std::string Registry::search_summary() const {
 }
 
 const Plugin* Registry::find(std::string_view id) const {
-  const Plugin* found = nullptr;
-  for (const Plugin& p : plugins_) {
-    if (id != p.descriptor->id) continue;
+  const Entry* found = nullptr;
+  for (const std::unique_ptr<Entry>& e : entries_) {
+    if (e->unusable || id != e->id) continue;
     if (found)
       throw Error(fmt::format("duplicate plugin id '{}': in {} and in {}; rename one of them or "
                               "remove one file from the plugin folders",
-                              id, found->file.string(), p.file.string()));
-    found = &p;
+                              id, found->plugin.file.string(), e->plugin.file.string()));
+    found = e.get();
   }
-  return found;
+  if (!found) return nullptr;
+  if (found->library != no_library) load(found->library);  // selected: a failure is an error
+  return &found->plugin;
 }
 
 std::vector<const Plugin*> Registry::all() const {
+  for (std::size_t i = 0; i < libraries_.size(); ++i) {
+    if (libraries_[i].loaded || libraries_[i].unusable) continue;
+    try {
+      load(i);
+    } catch (const Error& e) {
+      libraries_[i].unusable = true;
+      for (const std::unique_ptr<Entry>& entry : entries_)
+        if (entry->library == i) entry->unusable = true;
+      skip_library({libraries_[i].file, e.what()});
+    }
+  }
   std::vector<const Plugin*> out;
-  for (const Plugin& p : plugins_) out.push_back(&p);
+  for (const std::unique_ptr<Entry>& e : entries_)
+    if (!e->unusable) out.push_back(&e->plugin);
   std::stable_sort(out.begin(), out.end(), [](const Plugin* a, const Plugin* b) {
     return std::strcmp(a->descriptor->id, b->descriptor->id) < 0;
   });
   return out;
 }
 
-std::vector<std::string> Registry::ids() const {
+std::vector<std::string> Registry::ids_of_kind(std::optional<gnc_kind> kind) const {
   std::vector<std::string> out;
-  for (const Plugin* p : all())
-    if (out.empty() || out.back() != p->descriptor->id) out.emplace_back(p->descriptor->id);
+  for (const std::unique_ptr<Entry>& e : entries_)
+    if (!e->unusable && (!kind || e->kind == *kind)) out.push_back(e->id);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
-std::vector<std::string> Registry::ids_of_kind(gnc_kind kind) const {
-  std::vector<std::string> out;
-  for (const Plugin* p : all())
-    if (p->descriptor->kind == kind && (out.empty() || out.back() != p->descriptor->id))
-      out.emplace_back(p->descriptor->id);
+std::vector<std::string> Registry::ids() const { return ids_of_kind(std::nullopt); }
+
+std::vector<fs::path> Registry::loaded_libraries() const {
+  std::vector<fs::path> out;
+  for (const IndexedLibrary& l : libraries_)
+    if (l.loaded) out.push_back(l.file);
   return out;
 }
 

@@ -20,7 +20,7 @@ for minor in 1.0 1.1; do
     -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS="$flags" >/dev/null
   cmake --build "$work/build-$minor" >/dev/null
   mkdir "$work/drop-$minor"
-  cp "$work/build-$minor/example_hover_pd_c.so" "$work/drop-$minor/"
+  cp "$work/build-$minor/example_hover_pd_c.so" "$work/build-$minor/example_hover_pd_c.manifest.json" "$work/drop-$minor/"
   GNC_PLUGIN_PATH="$work/drop-$minor" "$gnclab" plugins --json >"$work/plugins-$minor.json"
   GNC_PLUGIN_PATH="$work/drop-$minor" "$gnclab" run "$src/tests/abi/fly_example_c.toml" \
     -o "$work/out-$minor" >/dev/null

@@ -33,16 +33,23 @@ cli_error(missing_plugin_folder 1 "missing_plugin_folder\\.toml:2:[0-9]+: .*no_s
           COMMAND check ${t}/missing_plugin_folder.toml)
 cli_error(missing_plugin_path_folder 1 "GNC_PLUGIN_PATH: .*no_such_folder' does not exist"
           ENV "GNC_PLUGIN_PATH=/nonexistent/no_such_folder" COMMAND plugins)
-# A library that cannot be used is one warning and disables nothing else (exit 0, the
-# built-ins listed or flown).
-cli_error(other_abi_major 0 "^gnclab: warning: skipped .*wrong_abi\\.so: plugin ABI 99\\.0 is not compatible"
+# `gnclab plugins index` checks a library as the host would and refuses what cannot be used,
+# naming the file and why (exit 1), without writing a manifest for it.
+cli_error(other_abi_major 1 "^gnclab: error: .*wrong_abi\\.so: plugin ABI 99\\.0 is not compatible"
+          COMMAND plugins index ${fixtures}/wrong_abi)
+cli_error(not_a_shared_library 1 "^gnclab: error: .*notes\\.so: not a shared library \\(not an ELF file"
+          COMMAND plugins index ${fixtures}/not_a_library)
+cli_error(not_a_plugin 1 "^gnclab: error: .*not_a_plugin\\.so: not a gnclab plugin"
+          COMMAND plugins index ${fixtures}/not_a_plugin)
+cli_error(null_unit_spec 1 "^gnclab: error: .*bad_spec_1\\.so: plugin #0 'test\\.bad_spec': parameter 'gain': unit is NULL"
+          COMMAND plugins index ${fixtures}/bad_spec_1)
+cli_error(index_missing_path 1 "^gnclab: error: '/nonexistent/x\\.so' does not exist" COMMAND plugins index /nonexistent/x.so)
+cli_error(usage_index_sources_for_a_folder 2 "^gnclab plugins index: --sources describes one library"
+          COMMAND plugins index ${fixtures}/duplicates --sources CMakeLists.txt)
+# A library without a manifest is one warning and disables nothing else (exit 0, the built-ins
+# listed or flown).
+cli_error(library_without_manifest 0 "^gnclab: warning: skipped .*wrong_abi\\.so: no manifest \\(wrong_abi\\.manifest\\.json\\); gnclab loads only indexed libraries: run `gnclab plugins index .*wrong_abi`"
           ENV "GNC_PLUGIN_PATH=${fixtures}/wrong_abi" COMMAND plugins)
-cli_error(not_a_shared_library 0 "^gnclab: warning: skipped .*notes\\.so: not a shared library \\(not an ELF file"
-          ENV "GNC_PLUGIN_PATH=${fixtures}/not_a_library" COMMAND plugins)
-cli_error(not_a_plugin 0 "^gnclab: warning: skipped .*not_a_plugin\\.so: not a gnclab plugin"
-          ENV "GNC_PLUGIN_PATH=${fixtures}/not_a_plugin" COMMAND plugins)
-cli_error(null_unit_spec 0 "^gnclab: warning: skipped .*bad_spec_1\\.so: plugin #0 'test\\.bad_spec': parameter 'gain': unit is NULL"
-          ENV "GNC_PLUGIN_PATH=${fixtures}/bad_spec_1" COMMAND plugins)
 cli_error(stale_library_beside_a_builtin_run 0 "^gnclab: warning: skipped .*wrong_abi\\.so"
           ENV "GNC_PLUGIN_PATH=${fixtures}/wrong_abi" COMMAND run scenarios/verification/motors_1_2.toml --no-log -o "${CMAKE_CURRENT_BINARY_DIR}/out/stale")
 # (two lines on stderr: the warning, then the error)

@@ -8,6 +8,7 @@ add_library(compare_throwing MODULE fixtures/throwing.cpp)
 target_link_libraries(compare_throwing PRIVATE gnclab::plugin_api)
 set_target_properties(compare_throwing PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${fixtures}"
   CXX_VISIBILITY_PRESET hidden)
+gnc_index_plugin(compare_throwing)
 
 gnc_add_test(test_compare
   SOURCES merge_test.cpp monte_carlo_test.cpp plan_test.cpp isolated_test.cpp summary_test.cpp

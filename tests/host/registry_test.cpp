@@ -5,7 +5,10 @@
 
 #include <sys/stat.h>
 
+#include <fstream>
+
 #include "common/error.hpp"
+#include "common/text_file.hpp"
 #include "plugins/registry.hpp"
 #include "scratch.hpp"
 
@@ -15,15 +18,33 @@ using gnc::plugins::Registry;
 namespace {
 const fs::path fixtures = GNCLAB_FIXTURES_DIR;
 
-// Why the folder's first library was skipped, or the folder's own error.
+// Why indexing the folder's first library fails (what `gnclab plugins index` says), or the
+// folder's own error.
 std::string error_of(const fs::path& folder) {
-  Registry registry;
   try {
-    registry.add_folder(folder);
+    for (const fs::directory_entry& e : fs::directory_iterator(folder))
+      if (e.path().extension() == ".so") gnc::plugins::inspect_library(e.path());
   } catch (const gnc::Error& e) {
     return e.what();
   }
+  return "";
+}
+
+// Why adding the folder skipped its first library ("" when nothing was skipped).
+std::string skip_reason(const fs::path& folder) {
+  Registry registry;
+  registry.add_folder(folder);
   return registry.skipped().empty() ? "" : registry.skipped().front().reason;
+}
+
+// A copy of the faulty fixture's library and manifest in a folder of the test's own.
+fs::path copy_of_faulty(const char* name) {
+  const fs::path folder = gnc::test::scratch_file(name);
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  for (const char* file : {"faulty.so", "faulty.manifest.json"})
+    fs::copy_file(fixtures / "faulty" / file, folder / file);
+  return folder;
 }
 }  // namespace
 
@@ -120,7 +141,7 @@ TEST_CASE("only regular files are opened: a FIFO named x.so is skipped, never re
   const fs::path folder = gnc::test::scratch_file("fifo_plugins");
   fs::create_directories(folder);
   REQUIRE(::mkfifo((folder / "x.so").c_str(), 0600) == 0);
-  const std::string e = error_of(folder);  // a blocking open would hang here
+  const std::string e = skip_reason(folder);  // a blocking open would hang here
   CHECK(e.find("x.so: not a regular file") != std::string::npos);
 }
 
@@ -133,7 +154,12 @@ TEST_CASE("parameter specs are validated at load, naming the library, the plugin
 }
 
 TEST_CASE("a plugin folder that does not exist is an error naming it") {
-  const std::string e = error_of(fixtures / "no_such_folder");
+  std::string e;
+  try {
+    Registry().add_folder(fixtures / "no_such_folder");
+  } catch (const gnc::Error& error) {
+    e = error.what();
+  }
   CHECK(e.find("no_such_folder' does not exist") != std::string::npos);
 }
 
@@ -141,4 +167,69 @@ TEST_CASE("a library the loader cannot load is refused with the loader's own mes
   const std::string e = error_of(fixtures / "unresolved");
   CHECK(e.find("unresolved.so: failed to load") != std::string::npos);
   CHECK(e.find("gnclab_fixture_missing_function") != std::string::npos);  // dlerror's text
+}
+
+TEST_CASE("a folder is indexed from the manifests: a library is loaded only when its plugin is asked for") {
+  Registry registry;
+  registry.add_folder(copy_of_faulty("indexed_plugins"));
+  CHECK(registry.skipped().empty());
+  const std::vector<std::string> ids = registry.ids();
+  CHECK(std::find(ids.begin(), ids.end(), "test.nan_after_1s") != ids.end());
+  CHECK(registry.loaded_libraries().empty());  // listing ids ran none of its code
+  const gnc::plugins::Plugin* p = registry.find("test.nan_after_1s");
+  REQUIRE(p != nullptr);
+  CHECK(std::string(p->descriptor->id) == "test.nan_after_1s");
+  REQUIRE(registry.loaded_libraries().size() == 1);
+  CHECK(registry.loaded_libraries().front().filename() == "faulty.so");
+}
+
+TEST_CASE("a library without a manifest is skipped, saying how to index it") {
+  const fs::path folder = copy_of_faulty("unindexed_plugins");
+  fs::remove(folder / "faulty.manifest.json");
+  const std::string e = skip_reason(folder);
+  CHECK(e.find("faulty.so: no manifest (faulty.manifest.json); gnclab loads only indexed libraries: run "
+               "`gnclab plugins index ") != std::string::npos);
+}
+
+TEST_CASE("a library changed since it was indexed is skipped as stale") {
+  const fs::path folder = copy_of_faulty("stale_plugins");
+  std::ofstream(folder / "faulty.so", std::ios::app) << '\0';
+  CHECK(skip_reason(folder).find("faulty.so: changed since it was indexed (its SHA-256 is not the one "
+                                 "faulty.manifest.json records)") != std::string::npos);
+}
+
+TEST_CASE("a manifest that lists what its library does not provide is refused when the plugin is selected") {
+  const fs::path folder = copy_of_faulty("lying_manifest");
+  const fs::path manifest = folder / "faulty.manifest.json";
+  std::string text = *gnc::read_text_file(manifest);
+  const std::string id = "test.nan_after_1s";
+  text.replace(text.find(id), id.size(), "test.not_there");
+  gnc::write_text_file(manifest, text);
+  Registry registry;
+  registry.add_folder(folder);
+  CHECK_THROWS_WITH_AS(registry.find("test.not_there"),
+                       doctest::Contains("does not provide what its manifest lists (controller 'test.not_there'"),
+                       gnc::Error);
+}
+
+TEST_CASE("inspect_library records the plugins, the ABI and the library's SHA-256") {
+  const gnc::plugins::Manifest m = gnc::plugins::inspect_library(fixtures / "faulty" / "faulty.so");
+  CHECK(m.abi_major == GNC_ABI_MAJOR);
+  CHECK(m.abi_minor == GNC_ABI_MINOR);
+  REQUIRE(m.target("host") != nullptr);
+  CHECK(m.target("host")->sha256 == gnc::plugins::file_sha256(fixtures / "faulty" / "faulty.so"));
+  CHECK(m.target("host")->sha256.size() == 64);
+  // What the build wrote beside it says the same, and reads back whole.
+  const gnc::plugins::Manifest built = gnc::plugins::read_manifest(fixtures / "faulty" / "faulty.manifest.json");
+  CHECK(built.target("host")->sha256 == m.target("host")->sha256);
+  CHECK(built.plugins.size() == m.plugins.size());
+  CHECK(built.sources_sha256.size() == 64);  // gnc_add_plugin gave its sources
+  CHECK(gnc::plugins::to_json(gnc::plugins::read_manifest(fixtures / "faulty" / "faulty.manifest.json")) ==
+        *gnc::read_text_file(fixtures / "faulty" / "faulty.manifest.json"));
+}
+
+TEST_CASE("SHA-256 is the standard one") {
+  const fs::path file = gnc::test::scratch_file("abc.txt");
+  gnc::write_text_file(file, "abc");
+  CHECK(gnc::plugins::file_sha256(file) == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
