@@ -273,6 +273,19 @@ std::string manifest_problem(const fs::path& library, const fs::path& folder, st
   return "";
 }
 
+// Anyone on the machine could replace what a world-writable file or folder holds, and gnclab
+// would run it as this user: refused unless GNCLAB_ALLOW_WORLD_WRITABLE_PLUGINS=1.
+std::string world_writable_problem(const fs::path& path, const char* what) {
+  if (const char* allow = std::getenv("GNCLAB_ALLOW_WORLD_WRITABLE_PLUGINS"); allow && std::string_view(allow) == "1")
+    return "";
+  std::error_code ec;
+  const fs::perms perms = fs::status(path, ec).permissions();
+  if (ec || (perms & fs::perms::others_write) == fs::perms::none) return "";
+  return fmt::format("{}: the {} is world-writable (anyone on this machine could replace the code gnclab "
+                     "would run): `chmod o-w {}`, or set GNCLAB_ALLOW_WORLD_WRITABLE_PLUGINS=1 to accept it",
+                     path.string(), what, path.string());
+}
+
 }  // namespace
 
 Manifest inspect_library(const fs::path& file, std::string sources_sha256) {
@@ -303,6 +316,10 @@ void Registry::add_folder(const fs::path& folder) {
                             "or correct the path", folder.string()));
   if (std::find(folders_.begin(), folders_.end(), canonical) != folders_.end()) return;
   folders_.push_back(canonical);
+  if (const std::string problem = world_writable_problem(folder, "plugin folder"); !problem.empty()) {
+    skip_library({folder, problem + "; none of its libraries is used"});
+    return;
+  }
 
   std::vector<fs::path> libraries;
   for (const fs::directory_entry& e : fs::directory_iterator(folder))
@@ -314,7 +331,7 @@ void Registry::add_folder(const fs::path& folder) {
     // Only regular files are read: a FIFO named x.so would block the open forever.
     if (!fs::is_regular_file(library, ec))
       skip.reason = fmt::format("{}: not a regular file; remove it from the plugin folder", library.string());
-    else
+    else if (skip.reason = world_writable_problem(library, "library"); skip.reason.empty())
       skip.reason = manifest_problem(library, folder, manifest);
     if (skip.reason.empty()) {
       // Indexed, not loaded: its code runs only when one of its plugins is selected.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <string>
 
+#include <cstdlib>
 #include <sys/stat.h>
 
 #include <fstream>
@@ -232,4 +233,21 @@ TEST_CASE("SHA-256 is the standard one") {
   const fs::path file = gnc::test::scratch_file("abc.txt");
   gnc::write_text_file(file, "abc");
   CHECK(gnc::plugins::file_sha256(file) == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+TEST_CASE("world-writable plugin libraries and folders are refused unless allowed") {
+  const fs::path folder = copy_of_faulty("world_writable_library");
+  fs::permissions(folder / "faulty.so", fs::perms::others_write, fs::perm_options::add);
+  CHECK(skip_reason(folder).find("faulty.so: the library is world-writable") != std::string::npos);
+  ::setenv("GNCLAB_ALLOW_WORLD_WRITABLE_PLUGINS", "1", 1);
+  CHECK(skip_reason(folder).empty());
+  ::unsetenv("GNCLAB_ALLOW_WORLD_WRITABLE_PLUGINS");
+
+  const fs::path open_folder = copy_of_faulty("world_writable_folder");
+  fs::permissions(open_folder, fs::perms::others_write, fs::perm_options::add);
+  Registry registry;
+  registry.add_folder(open_folder);
+  REQUIRE(registry.skipped().size() == 1);
+  CHECK(registry.skipped().front().reason.find("the plugin folder is world-writable") != std::string::npos);
+  CHECK(registry.ids().empty());
 }
