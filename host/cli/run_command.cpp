@@ -99,6 +99,7 @@ void write_metrics_json(const fs::path& file, const scenario::Scenario& sc,
                           {"message", result.message},
                           {"end_time_s", json::number(result.end_time_s)},
                           {"ticks", result.ticks},
+                          {"plugin_messages", result.plugin_warnings},
                           {"metrics", run::figures_json(run::figures(result.metrics))}};
   write_text_file(file, json::dump(doc));
 }
@@ -233,6 +234,7 @@ int run(const RunArgs& a) {
                           {"message", message},
                           {"end_time_s", json::number(std::max(0.0f, float(trace->time_s)))},
                           {"ticks", uint32_t(trace->ticks)},
+                          {"plugin_messages", json::Json::array()},
                           {"metrics", json::Json::object()}};
   write_text_file(out_dir / "metrics.json", json::dump(doc));
   const bool logged = sc.output.log && !a.no_log && fs::exists(out_dir / "log.csv");

@@ -55,6 +55,7 @@ void write_metrics_json(const fs::path& file, const Plan& plan, const RunOutcome
       {"end_time_s", json::number(run.end_time_s)},
       {"ticks", run.ticks},
       {"draw", std::move(draw_json)},
+      {"plugin_messages", result ? json::Json(result->plugin_warnings) : json::Json::array()},
       {"metrics", run::figures_json(run.figures)}};
   write_text_file(file, json::dump(doc));
 }

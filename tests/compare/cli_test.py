@@ -408,6 +408,37 @@ def run_names_the_plugin_that_crashed_hung_or_threw():
         fail(f"hang with --timeout 1.5: exit {r.returncode}\n{r.stderr}")
 
 
+def plugin_messages_are_kept_and_bounded():
+    """A plugin's log messages, every level, reach gnclab run's stderr and metrics.json and each
+    compare run's metrics.json; one that warns every tick is cut to the first 20 and a count."""
+    def check(metrics_file, where):
+        with open(metrics_file) as f:
+            messages = json.load(f)["plugin_messages"]
+        if len(messages) != 21:
+            fail(f"{where}: {len(messages)} plugin messages kept, expected 20 and a count: {messages}")
+        if messages[0] != "info: controller 'test.chatty': trim thrust computed":
+            fail(f"{where}: the info is not kept first: {messages[0]}")
+        if messages[1] != "error: controller 'test.chatty': no gain schedule given: holding trim":
+            fail(f"{where}: the error is not kept as an error: {messages[1]}")
+        if messages[2] != "warning: controller 'test.chatty': still holding trim":
+            fail(f"{where}: the warnings are not kept: {messages[2]}")
+        m = re.fullmatch(r"warning: controller 'test.chatty': (\d+) more messages not shown \(the first 20 are\)",
+                         messages[-1])
+        if not m or int(m.group(1)) < 200:  # a warning per flight tick, 2 s at 119 Hz
+            fail(f"{where}: the last message does not count the rest: {messages[-1]}")
+    r = subprocess.run([GNCLAB, "run", f"{SCENARIOS}/chatty.toml", "--no-log", "-o", f"{OUT}/run"],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"gnclab run chatty: exit {r.returncode}\n{r.stderr}")
+    lines = r.stderr.splitlines()
+    if len(lines) != 21 or not lines[1].startswith("gnclab: error: controller 'test.chatty'"):
+        fail(f"gnclab run's stderr is not the 21 kept messages:\n{r.stderr}")
+    check(f"{OUT}/run/metrics.json", "gnclab run")
+    compare(f"{SCENARIOS}/chatty.toml", "--no-log", "-o", f"{OUT}/compare")
+    for seed in (1, 2):
+        check(f"{OUT}/compare/chatty/seed_{seed}/metrics.json", f"compare seed {seed}")
+
+
 def shipped_scenarios_run():
     """Each shipped compare with few seeds: it runs, and its summaries are honest about failures.
     The failures themselves are not pinned (the plant changes): the test counts the runs' own."""
