@@ -6,13 +6,17 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "plugins/registry.hpp"
+#include "scenario/scenario.hpp"
 
-namespace gnc::scenario {
-struct Scenario;
+namespace gnc::run {
+struct RunResult;
 }
 
 namespace gnc::cli {
@@ -48,6 +52,21 @@ CLI::Validator seconds_up_to(double max_s);
 
 // The registry over the default folders (built-in, GNC_PLUGIN_PATH).
 plugins::Registry default_registry();
+
+// The scenario one run flies: the file's only scenario, or one of its [[variant]]s (required
+// when it has them), for a seed (default: the scenario's first) with that seed's dispersion
+// draw, exactly as compare builds it. Throws gnc::Error naming the variants on a wrong name.
+struct OneRun {
+  scenario::Scenario scenario;
+  std::string variant_folder;  // <variant folder>/seed_<n>; empty for a file without [[variant]]
+};
+OneRun select_run(const std::filesystem::path& file, const std::optional<std::string>& variant,
+                  std::optional<uint64_t> seed, plugins::Registry& registry);
+
+// metrics.json of one flight (`gnclab run`, `firmware sitl|pil`): outcome, status, message,
+// end time, ticks, plugin messages, every metric. `flown_by`: "simulator", "sitl", "pil".
+void write_metrics_json(const std::filesystem::path& file, const scenario::Scenario& sc,
+                        const run::RunResult& result, std::string_view flown_by);
 
 // Warnings the scenario loader collected, one line each on stderr.
 void print_scenario_warnings(const scenario::Scenario& sc);

@@ -1,4 +1,5 @@
 // gnclab firmware: build a scenario's firmware image for a board, fly it in the loop.
+#include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
 #include <optional>
@@ -24,8 +25,11 @@ Writes DIR/generated (registry.cpp, plugins.cmake), DIR/build-BOARD (the build t
 image) and, for Cortex-M4F boards, DIR/size-BOARD.txt: flash and RAM, checked against the
 nano33ble budget (256 KB flash, 64 KB RAM). Default DIR: out/<scenario>/firmware.)";
 
-constexpr const char* fly_footer = R"(Writes DIR/log.csv (the same columns as gnclab run) and DIR/board.log; default DIR:
-out/<scenario>-sitl or out/<scenario>-pil.
+constexpr const char* fly_footer = R"(Writes DIR/log.csv (the same columns as gnclab run), DIR/metrics.json (as gnclab run's,
+"flown_by" naming the board) and DIR/board.log; default DIR: out/<scenario>-sitl or
+out/<scenario>-pil. Builds the image into DIR/image first, unless --image names one built
+before (by `gnclab firmware build -o IMAGE_DIR`, here or on another machine): its baked
+scenario fingerprint must be SCENARIO's, or the flight is refused.
 Exit codes: 0 success, 1 bad input, a failed build or an image over its budget, 2 bad command
 line, 3 the flight ended early.)";
 
@@ -35,13 +39,31 @@ namespace {
 struct FirmwareArgs {
   std::string action;
   fs::path scenario, output;
+  std::optional<std::string> variant;
+  std::optional<uint64_t> seed;
   std::optional<firmware::Board> board;
   std::optional<double> duration_s;
+  std::optional<fs::path> image;
 };
 
-int build(const FirmwareArgs& a, const scenario::Scenario& sc) {
-  const fs::path out = a.output.empty() ? fs::path("out") / a.scenario.stem() / "firmware" : a.output;
-  const firmware::BuiltImage image = firmware::build_image(sc, *a.board, out);
+// The folder name a scenario's outputs go under: the file's stem, and the variant's folder.
+fs::path default_folder(const FirmwareArgs& a, const OneRun& one, const std::string& suffix) {
+  const fs::path base = fs::path("out") / (a.scenario.stem().string() + suffix);
+  return one.variant_folder.empty() ? base : base / one.variant_folder;
+}
+
+firmware::BuiltImage build_with_progress(const scenario::Scenario& sc, firmware::Board board, const fs::path& folder) {
+  // A first build takes a minute on a small machine: say so rather than stay silent.
+  fmt::print("building the {} image in {} (its log: {}) ...\n", firmware::board_name(board),
+             folder.string(), (folder / fmt::format("build-{}.log", firmware::board_name(board))).string());
+  std::fflush(stdout);
+  return firmware::build_image(sc, board, folder);
+}
+
+int build(const FirmwareArgs& a, const OneRun& one) {
+  const scenario::Scenario& sc = one.scenario;
+  const fs::path out = a.output.empty() ? default_folder(a, one, "") / "firmware" : a.output;
+  const firmware::BuiltImage image = build_with_progress(sc, *a.board, out);
   fmt::print("{}: built {} image {}\n", sc.name, firmware::board_name(*a.board), image.executable.string());
   for (std::size_t i = 0; i < image.generated.plugin_ids.size(); ++i)
     fmt::print("  {} ({})\n", image.generated.plugin_ids[i], image.generated.plugin_symbols[i]);
@@ -52,13 +74,18 @@ int build(const FirmwareArgs& a, const scenario::Scenario& sc) {
   return exit_codes::ok;
 }
 
-int fly(const FirmwareArgs& a, scenario::Scenario sc) {
+int fly(const FirmwareArgs& a, const OneRun& one) {
+  scenario::Scenario sc = one.scenario;
   const bool pil = a.action == "pil";
-  const fs::path out = a.output.empty() ? fs::path("out") / (a.scenario.stem().string() + "-" + a.action)
-                                        : a.output;
+  const firmware::Board board_kind = pil ? firmware::Board::qemu_an386 : firmware::Board::sitl;
+  const fs::path out = a.output.empty() ? default_folder(a, one, "-" + a.action) : a.output;
   if (a.duration_s) sc.simulation.duration_s = *a.duration_s;
-  const firmware::BuiltImage image =
-      firmware::build_image(sc, pil ? firmware::Board::qemu_an386 : firmware::Board::sitl, out / "image");
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw Error(fmt::format("cannot create the output folder '{}': {}; choose another with -o", out.string(), ec.message()));
+  fs::remove(out / "metrics.json", ec);  // never an earlier flight's beside this one's log
+  const firmware::BuiltImage image = a.image ? firmware::prebuilt_image(sc, board_kind, *a.image)
+                                             : build_with_progress(sc, board_kind, out / "image");
   const std::unique_ptr<firmware::BoardComputer> board = firmware::start_board(sc, image, out);
   std::unique_ptr<run::CsvLog> log;
   if (sc.output.log) log = std::make_unique<run::CsvLog>(out / "log.csv");
@@ -72,6 +99,7 @@ int fly(const FirmwareArgs& a, scenario::Scenario sc) {
     fmt::print("instructions per flight step (QEMU -icount, {} flying ticks): mean {:.0f}, max {}\n",
                cost.ticks, cost.mean_instructions, cost.max_instructions);
   }
+  write_metrics_json(out / "metrics.json", sc, result, a.action);
   fmt::print("wrote {}\n", out.string());
   if (result.status != run::RunStatus::completed) {
     fmt::print(stderr, "gnclab: the flight ended early: {}\n", result.message);
@@ -83,9 +111,9 @@ int fly(const FirmwareArgs& a, scenario::Scenario sc) {
 
 int firmware(const FirmwareArgs& a) {
   plugins::Registry registry = default_registry();
-  const scenario::Scenario sc = scenario::load_scenario(a.scenario, registry);
-  print_scenario_warnings(sc);
-  return a.action == "build" ? build(a, sc) : fly(a, sc);
+  const OneRun one = select_run(a.scenario, a.variant, a.seed, registry);
+  print_scenario_warnings(one.scenario);
+  return a.action == "build" ? build(a, one) : fly(a, one);
 }
 
 }  // namespace
@@ -97,6 +125,11 @@ Action add_firmware_command(CLI::App& gnclab) {
   auto add_common = [&](CLI::App* action) {
     action->add_option("SCENARIO", a->scenario, "the scenario file (.toml)")->required();
     action->add_option("-o,--output", a->output, "output folder")->type_name("DIR");
+    action->add_option("--variant", a->variant, "a [[variant]] of a compare file, as gnclab run takes it")
+        ->type_name("NAME");
+    action->add_option("--seed", a->seed, "that seed's run, its dispersion draw included (default: the first)")
+        ->type_name("N")
+        ->check(non_negative_integer);
   };
   CLI::App* build = cmd->add_subcommand("build", "build the image for BOARD");
   build->footer(build_description);
@@ -120,6 +153,9 @@ Action add_firmware_command(CLI::App& gnclab) {
     fly->add_option("--duration", a->duration_s, "fly only the first S seconds")
         ->type_name("S")
         ->check(seconds_up_to(scenario::max_duration_s));  // a scenario's own bound
+    fly->add_option("--image", a->image, "fly the image built before in IMAGE_DIR (gnclab firmware build -o "
+                                         "IMAGE_DIR), or that executable, instead of building one")
+        ->type_name("IMAGE_DIR");
     fly->footer(fly_footer);
   }
   return [a, cmd, board] {

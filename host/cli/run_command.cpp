@@ -67,6 +67,50 @@ void print_scenario_warnings(const scenario::Scenario& sc) {
   for (const std::string& w : sc.warnings) fmt::print(stderr, "gnclab: warning: {}: {}\n", sc.file.string(), w);
 }
 
+void write_metrics_json(const fs::path& file, const scenario::Scenario& sc,
+                        const run::RunResult& result, std::string_view flown_by) {
+  const json::Json doc = {{"schema_version", run::metrics_schema_version},
+                          {"flown_by", flown_by},
+                          {"scenario", sc.file.string()},
+                          {"name", sc.name},
+                          {"seed", sc.simulation.seed},
+                          {"outcome", run::outcome_id(run::Outcome(int(result.status)))},
+                          {"status", run::status_name(result.status)},
+                          {"message", result.message},
+                          {"end_time_s", json::number(result.end_time_s)},
+                          {"ticks", result.ticks},
+                          {"plugin_messages", result.plugin_warnings},
+                          {"metrics", run::figures_json(run::figures(result.metrics))}};
+  write_text_file(file, json::dump(doc));
+}
+
+OneRun select_run(const fs::path& file, const std::optional<std::string>& variant,
+                  std::optional<uint64_t> seed_given, plugins::Registry& registry) {
+  std::optional<std::vector<uint64_t>> seeds;
+  if (seed_given) seeds = std::vector<uint64_t>{*seed_given};
+  const compare::Plan plan = compare::load_plan({file}, seeds, registry);
+  const bool has_variants = plan.variants.front().from_variant_table;
+  std::string names;
+  for (const compare::Variant& v : plan.variants) names += fmt::format("{}'{}'", names.empty() ? "" : ", ", v.name);
+  const compare::Variant* chosen = &plan.variants.front();
+  if (variant) {
+    const auto found = std::find_if(plan.variants.begin(), plan.variants.end(),
+                                    [&](const compare::Variant& v) { return v.name == *variant; });
+    if (!has_variants || found == plan.variants.end())
+      throw Error(fmt::format("{}: no variant '{}'{}", file.string(), *variant,
+                              has_variants ? fmt::format("; its variants: {}", names)
+                                           : "; it has no [[variant]] tables"));
+    chosen = &*found;
+  } else if (has_variants) {
+    throw Error(fmt::format("{} has variants ({}): fly one with --variant NAME, or all with "
+                            "gnclab compare",
+                            file.string(), names));
+  }
+  const uint64_t seed = plan.monte_carlo.seeds.front();
+  return {compare::for_seed(chosen->scenario, plan.monte_carlo.dispersion, seed),
+          has_variants ? fs::path(chosen->folder) / fmt::format("seed_{}", seed) : fs::path()};
+}
+
 namespace {
 
 struct RunArgs {
@@ -88,55 +132,6 @@ void print_metrics(const run::RunResult& result) {
   }
 }
 
-void write_metrics_json(const fs::path& file, const scenario::Scenario& sc,
-                        const run::RunResult& result) {
-  const json::Json doc = {{"schema_version", run::metrics_schema_version},
-                          {"scenario", sc.file.string()},
-                          {"name", sc.name},
-                          {"seed", sc.simulation.seed},
-                          {"outcome", run::outcome_id(run::Outcome(int(result.status)))},
-                          {"status", run::status_name(result.status)},
-                          {"message", result.message},
-                          {"end_time_s", json::number(result.end_time_s)},
-                          {"ticks", result.ticks},
-                          {"plugin_messages", result.plugin_warnings},
-                          {"metrics", run::figures_json(run::figures(result.metrics))}};
-  write_text_file(file, json::dump(doc));
-}
-
-// The scenario one run flies: the file's only scenario, or one of its [[variant]]s, for a seed
-// with that seed's dispersion draw, exactly as compare builds it.
-struct OneRun {
-  scenario::Scenario scenario;
-  std::string variant_folder;  // empty for a file without [[variant]] tables
-};
-
-OneRun select_run(const RunArgs& a, plugins::Registry& registry) {
-  std::optional<std::vector<uint64_t>> seeds;
-  if (a.seed) seeds = std::vector<uint64_t>{*a.seed};
-  const compare::Plan plan = compare::load_plan({a.scenario}, seeds, registry);
-  const bool has_variants = plan.variants.front().from_variant_table;
-  std::string names;
-  for (const compare::Variant& v : plan.variants) names += fmt::format("{}'{}'", names.empty() ? "" : ", ", v.name);
-  const compare::Variant* chosen = &plan.variants.front();
-  if (a.variant) {
-    const auto found = std::find_if(plan.variants.begin(), plan.variants.end(),
-                                    [&](const compare::Variant& v) { return v.name == *a.variant; });
-    if (!has_variants || found == plan.variants.end())
-      throw Error(fmt::format("{}: no variant '{}'{}", a.scenario.string(), *a.variant,
-                              has_variants ? fmt::format("; its variants: {}", names)
-                                           : "; it has no [[variant]] tables"));
-    chosen = &*found;
-  } else if (has_variants) {
-    throw Error(fmt::format("{} has variants ({}): fly one with --variant NAME, or all with "
-                            "gnclab compare",
-                            a.scenario.string(), names));
-  }
-  const uint64_t seed = plan.monte_carlo.seeds.front();
-  return {compare::for_seed(chosen->scenario, plan.monte_carlo.dispersion, seed),
-          has_variants ? fs::path(chosen->folder) / fmt::format("seed_{}", seed) : fs::path()};
-}
-
 // "No limit", as a duration the steady clock's nanoseconds can hold (31 years).
 constexpr double no_wall_time_limit_s = 1e9;
 
@@ -156,7 +151,7 @@ std::string describe_lost_flight(const scenario::Scenario& sc, const run::Flight
 
 int run(const RunArgs& a) {
   plugins::Registry registry = default_registry();
-  const OneRun one = select_run(a, registry);
+  const OneRun one = select_run(a.scenario, a.variant, a.seed, registry);
   const scenario::Scenario& sc = one.scenario;
   print_scenario_warnings(sc);
 
@@ -180,7 +175,7 @@ int run(const RunArgs& a) {
     const run::RunResult result = run::simulate(sc, log.get(), trace.get());
     log.reset();
     for (const std::string& m : result.plugin_warnings) fmt::print(stderr, "gnclab: {}\n", m);
-    write_metrics_json(out_dir / "metrics.json", sc, result);
+    write_metrics_json(out_dir / "metrics.json", sc, result, "simulator");
     fmt::print("{}{}: {} after {:.3f} s ({} flight ticks)\n", sc.name,
                a.seed || !one.variant_folder.empty() ? fmt::format(" (seed {})", sc.simulation.seed) : "",
                run::status_name(result.status), result.end_time_s, result.ticks);
@@ -226,6 +221,7 @@ int run(const RunArgs& a) {
   }
   const std::string message = describe_lost_flight(sc, *trace, how);
   const json::Json doc = {{"schema_version", run::metrics_schema_version},
+                          {"flown_by", "simulator"},
                           {"scenario", sc.file.string()},
                           {"name", sc.name},
                           {"seed", sc.simulation.seed},

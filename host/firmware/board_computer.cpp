@@ -1,7 +1,10 @@
 #include "firmware/board_computer.hpp"
 
+#include <chrono>
+#include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
+#include <unistd.h>
 #include <vector>
 
 #include "common/error.hpp"
@@ -83,7 +86,12 @@ class LinkComputer final : public BoardComputer {
     send(link::Start{});
   }
 
+  ~LinkComputer() override {
+    if (progress_shown_) std::fputs("\n", stderr);
+  }
+
   flight::TickResult step(const flight::TickInput& in, flight::TickOutput& out) override {
+    show_progress(in.time_s);
     link::SensorFrame frame;
     frame.tick = in.tick;
     frame.time_s = in.time_s;
@@ -143,6 +151,20 @@ class LinkComputer final : public BoardComputer {
   const std::vector<std::string>& notes() const override { return notes_; }
 
  private:
+  // A PIL minute takes tens of seconds: on a terminal, the flight time once a second.
+  void show_progress(float time_s) {
+    if (!progress_to_terminal_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_progress_) return;
+    next_progress_ = now + std::chrono::seconds(1);
+    fmt::print(stderr, "\rflying t = {:.1f} / {:.1f} s", time_s, scenario_.simulation.duration_s);
+    std::fflush(stderr);
+    progress_shown_ = true;
+  }
+  const bool progress_to_terminal_ = ::isatty(STDERR_FILENO) == 1;
+  bool progress_shown_ = false;
+  std::chrono::steady_clock::time_point next_progress_ = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+
   std::vector<const scenario::PluginChoice*> choices() const {
     std::vector<const scenario::PluginChoice*> c = {&scenario_.guidance};
     for (const scenario::PluginChoice& n : scenario_.navigation) c.push_back(&n);

@@ -112,6 +112,20 @@ BuiltImage build_image(const scenario::Scenario& sc, Board board, const fs::path
   return image;
 }
 
+BuiltImage prebuilt_image(const scenario::Scenario& sc, Board board, const fs::path& path) {
+  const std::string name = board_name(board);
+  const bool arm = board != Board::sitl;
+  std::error_code ec;
+  const fs::path executable =
+      fs::is_directory(path, ec) ? path / ("build-" + name) / (arm ? "gnclab_firmware.elf" : "gnclab_firmware") : path;
+  if (!fs::is_regular_file(executable, ec))
+    throw Error(fmt::format("--image: no {} image at '{}'; build one with `gnclab firmware build {} --board {} -o {}`",
+                            name, executable.string(), sc.file.string(), name, path.string()));
+  BuiltImage image{board, fs::absolute(executable), std::nullopt, generate_image(sc)};
+  if (arm) image.size = read_size(image.executable, fs::path(image.executable).parent_path());
+  return image;
+}
+
 std::string size_report(const BuiltImage& image) {
   if (!image.size) return fmt::format("{}: host executable (no size budget)", board_name(image.board));
   const ImageSize& s = *image.size;

@@ -45,6 +45,12 @@ struct BuiltImage {
 BuiltImage build_image(const scenario::Scenario& scenario, Board board,
                        const std::filesystem::path& folder);
 
+// An image built before for `board` (by build_image into `folder`, here or on another machine),
+// without building: `folder` is that folder, or the executable itself. The generated registry
+// is SCENARIO's, so the board's hello refuses an image baked from another scenario. Throws
+// gnc::Error naming the file when there is no such image, with the command that builds one.
+BuiltImage prebuilt_image(const scenario::Scenario& scenario, Board board, const std::filesystem::path& folder);
+
 // "flash 123456 B of 262144 (47 %), RAM ..." for the size, with its budget when there is one.
 std::string size_report(const BuiltImage& image);
 // True when the image meets its board's budget (or the board has none).

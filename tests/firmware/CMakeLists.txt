@@ -66,6 +66,17 @@ foreach(case demo faulty sim3)
   gnc_firmware_test(sitl_log_equals_simulator.${case} sh "${here}/sitl_equals_host.sh"
     $<TARGET_FILE:gnclab> ${${case}} "${out}/${case}")
 endforeach()
+# A prebuilt image (the faulty scenario's, built with the project) flown with --image.
+gnc_firmware_test(sitl_flies_a_prebuilt_image sh "${here}/prebuilt_image.sh" $<TARGET_FILE:gnclab>
+  ${faulty} ${demo} "${out}/faulty/sitl/image" "${out}/prebuilt")
+set_tests_properties(firmware.sitl_flies_a_prebuilt_image firmware.sitl_log_equals_simulator.faulty
+  PROPERTIES RESOURCE_LOCK firmware_faulty_sitl)
+# firmware build takes a compare file's variant and seed, as gnclab run does.
+gnc_firmware_test(build_a_variant sh -c "\"$0\" firmware build tests/compare/scenarios/identical.toml --variant b --seed 2 --board sitl -o \"$1\" && test -x \"$1/build-sitl/gnclab_firmware\""
+  $<TARGET_FILE:gnclab> "${out}/variant")
+gnc_firmware_test(build_an_unknown_variant "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
+  "identical\\.toml: no variant 'c'.*its variants: 'a', 'b'"
+  -- $<TARGET_FILE:gnclab> firmware build tests/compare/scenarios/identical.toml --variant c --board sitl -o "${out}/refused")
 # PIL: the first 15 s of the demo (calibration, take-off, the first waypoints) under QEMU
 # track SITL within 5 cm; the lockstep UART carries about 80 ticks a second on this machine.
 gnc_firmware_test(pil_tracks_sitl.demo python3 "${here}/pil_tracks_sitl.py" $<TARGET_FILE:gnclab>
