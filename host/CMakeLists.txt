@@ -5,11 +5,11 @@ add_custom_target(gnclab_version_stamp
   COMMAND "${CMAKE_COMMAND}" -D "OUTPUT=${version_cpp}" -D "SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     -D "VERSION=${PROJECT_VERSION}" -P "${CMAKE_CURRENT_SOURCE_DIR}/common/version.cmake"
   BYPRODUCTS "${version_cpp}" VERBATIM)
-add_library(gnclab_common STATIC common/suggest.cpp common/json.cpp common/text_file.cpp
+add_library(gnclab_common STATIC common/suggest.cpp common/json.cpp common/text_file.cpp common/folder_lock.cpp
   "${version_cpp}")
 add_dependencies(gnclab_common gnclab_version_stamp)
 target_include_directories(gnclab_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(gnclab_common PUBLIC fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(gnclab_common PUBLIC fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
 
 add_subdirectory(sim)
 add_subdirectory(plugins)

@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
+#include "common/folder_lock.hpp"
 #include "common/text_file.hpp"
 #include "compare/interrupt.hpp"
 #include "compare/plan.hpp"
@@ -117,6 +118,11 @@ int compare(CompareArgs a) {
   if (ec || !fs::is_directory(a.output))
     throw Error(fmt::format("cannot create the output folder '{}': {}; choose another with -o",
                             a.output.string(), ec ? ec.message() : "not a folder"));
+  const FolderLock lock(a.output);  // one compare per folder: two would mix their runs
+  // An earlier compare's tables describe its runs, not this one's: gone before the first run, so
+  // a compare killed part-way never leaves them beside new runs.
+  for (const char* table : {"runs.csv", "summary.csv", "summary.json", "summary.md", "report.html"})
+    fs::remove(a.output / table, ec);
 
   const std::size_t total = plan.variants.size() * plan.monte_carlo.seeds.size();
   fmt::print(stderr, "compare: {} variants x {} seeds = {} runs, {} at a time, into {}\n",

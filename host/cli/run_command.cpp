@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
+#include "common/folder_lock.hpp"
 #include "common/json.hpp"
 #include "common/text_file.hpp"
 #include "compare/interrupt.hpp"
@@ -162,6 +163,7 @@ int run(const RunArgs& a) {
   if (ec || !fs::is_directory(out_dir))
     throw Error(fmt::format("cannot create the output folder '{}': {}; choose another with -o",
                             out_dir.string(), ec ? ec.message() : "not a folder"));
+  const FolderLock lock(out_dir);  // one writer per folder
   // Nothing from an earlier run stays beside this one's outputs.
   fs::remove(out_dir / "metrics.json", ec);
   fs::remove(out_dir / "log.csv", ec);

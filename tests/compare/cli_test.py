@@ -439,6 +439,36 @@ def plugin_messages_are_kept_and_bounded():
         check(f"{OUT}/compare/chatty/seed_{seed}/metrics.json", f"compare seed {seed}")
 
 
+def one_compare_per_folder():
+    """A second compare into a folder a compare is writing is refused, naming the first; a compare
+    killed with SIGKILL leaves no earlier compare's tables beside its runs, and the next compare
+    takes over the dead one's lock."""
+    folder = f"{OUT}/shared"
+    compare(f"{SCENARIOS}/identical.toml", "--seeds", "1", "-o", folder)  # an earlier compare's tables
+    if not os.path.exists(f"{folder}/runs.csv"):
+        fail("the earlier compare wrote no runs.csv")
+    p = subprocess.Popen([GNCLAB, "compare", f"{SCENARIOS}/interrupt.toml", "--jobs", "1", "-o", folder],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 30
+    while not os.path.exists(f"{folder}/hang/seed_1/log.csv") and time.monotonic() < deadline:
+        time.sleep(0.05)
+    r = compare(f"{SCENARIOS}/identical.toml", "--seeds", "1", "-o", folder, expect=1)
+    if f"is in use by another gnclab (host " not in r.stderr or f"pid {p.pid})" not in r.stderr:
+        p.kill()
+        fail(f"the second compare's refusal does not name the first:\n{r.stderr}")
+    for table in ("runs.csv", "summary.csv", "summary.json", "summary.md", "report.html"):
+        if os.path.exists(f"{folder}/{table}"):
+            p.kill()
+            fail(f"the earlier compare's {table} is still beside the new compare's runs")
+    p.kill()  # SIGKILL: no chance to release its lock
+    p.wait()
+    r = compare(f"{SCENARIOS}/identical.toml", "--seeds", "1", "-o", folder)
+    if "took over the lock" not in r.stderr or "has ended" not in r.stderr:
+        fail(f"the next compare did not say it took over the dead compare's lock:\n{r.stderr}")
+    if os.path.exists(f"{folder}/.gnclab.lock"):
+        fail("a finished compare left its lock behind")
+
+
 def shipped_scenarios_run():
     """Each shipped compare with few seeds: it runs, and its summaries are honest about failures.
     The failures themselves are not pinned (the plant changes): the test counts the runs' own."""

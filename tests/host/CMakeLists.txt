@@ -38,7 +38,7 @@ endforeach()
 add_custom_target(test_fixtures DEPENDS fixture_wrong_abi fixture_newer_minor fixture_not_a_plugin duplicate_one
   duplicate_two faulty marks_its_loading fixture_unresolved ${bad_spec_fixtures})
 
-gnc_add_test(test_host SOURCES registry_test.cpp simulation_test.cpp csv_log_test.cpp json_test.cpp
+gnc_add_test(test_host SOURCES registry_test.cpp simulation_test.cpp csv_log_test.cpp json_test.cpp folder_lock_test.cpp
   run_estimate_test.cpp metrics_test.cpp
   LIBS gnclab_run gnclab_scenario gnclab_plugin_host)
 add_dependencies(test_host test_fixtures gnc_guidance gnc_controllers gnc_estimators)
