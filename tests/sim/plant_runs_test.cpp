@@ -11,6 +11,7 @@
 
 #include "common/error.hpp"
 #include "run/simulation.hpp"
+#include "memory_log.hpp"
 #include "scratch.hpp"
 #include "sim/rotation.hpp"
 
@@ -19,27 +20,7 @@ using gnc::run::RunStatus;
 
 namespace {
 
-// Keeps every row in memory, by column name.
-class MemoryLog final : public gnc::run::LogSink {
- public:
-  void begin(const std::vector<gnc::run::Column>& columns) override {
-    for (std::size_t i = 0; i < columns.size(); ++i) index_[columns[i].name] = i;
-    width_ = columns.size();
-  }
-  void row(const double* values) override { rows_.emplace_back(values, values + width_); }
-  void end() override {}
-  double at(std::size_t row, const std::string& column) const {
-    REQUIRE(index_.count(column) == 1);
-    return rows_.at(row)[index_.at(column)];
-  }
-  double last(const std::string& column) const { return at(rows_.size() - 1, column); }
-  std::size_t size() const { return rows_.size(); }
-
- private:
-  std::map<std::string, std::size_t> index_;
-  std::size_t width_ = 0;
-  std::vector<std::vector<double>> rows_;
-};
+using gnc::test::MemoryLog;
 
 fs::path write_scenario(const std::string& name, const std::string& text) {
   const fs::path file = gnc::test::scratch_file(name + ".toml");
