@@ -40,6 +40,60 @@ function(gnc_static_sources target out)
   set(${out} "${result}" PARENT_SCOPE)
 endfunction()
 
+# The include folders `target` compiles with: its own and its linked targets' interfaces, the
+# build-tree side of $<BUILD_INTERFACE:...> (the image compiles from the source tree's copy).
+function(gnc_static_include_dirs target out)
+  set(result "")
+  get_target_property(aliased ${target} ALIASED_TARGET)
+  if(aliased)
+    set(target ${aliased})
+  endif()
+  set(dirs "")
+  get_target_property(type ${target} TYPE)
+  if(NOT type STREQUAL "INTERFACE_LIBRARY")
+    get_target_property(own ${target} INCLUDE_DIRECTORIES)
+    if(own)
+      list(APPEND dirs ${own})
+    endif()
+  endif()
+  get_target_property(interface ${target} INTERFACE_INCLUDE_DIRECTORIES)
+  if(interface)
+    list(APPEND dirs ${interface})
+  endif()
+  foreach(dir IN LISTS dirs)
+    if(dir MATCHES "^\\$<BUILD_INTERFACE:(.*)>$")
+      list(APPEND result "${CMAKE_MATCH_1}")
+    elseif(NOT dir MATCHES "^\\$<")
+      list(APPEND result "${dir}")
+    endif()
+  endforeach()
+  get_target_property(links ${target} LINK_LIBRARIES)
+  get_target_property(interface_links ${target} INTERFACE_LINK_LIBRARIES)
+  foreach(link IN LISTS links interface_links)
+    if(TARGET ${link})
+      gnc_static_include_dirs(${link} more)
+      list(APPEND result ${more})
+    endif()
+  endforeach()
+  list(REMOVE_DUPLICATES result)
+  set(${out} "${result}" PARENT_SCOPE)
+endfunction()
+
+# Paths under the source tree are written relative to it: gnclab finds its sources at
+# <prefix>/share/gnclab/source (installed, or a link to the tree in a build), so neither the
+# binary nor the catalog names the tree it was built from.
+function(gnc_relative_to_source paths out)
+  set(result "")
+  foreach(path IN LISTS ${paths})
+    cmake_path(IS_PREFIX PROJECT_SOURCE_DIR "${path}" NORMALIZE inside)
+    if(inside)
+      cmake_path(RELATIVE_PATH path BASE_DIRECTORY "${PROJECT_SOURCE_DIR}")
+    endif()
+    list(APPEND result "${path}")
+  endforeach()
+  set(${out} "${result}" PARENT_SCOPE)
+endfunction()
+
 get_property(plugin_libraries GLOBAL PROPERTY GNCLAB_BUILTIN_PLUGINS)
 set(declarations "")
 set(library_rows "")
@@ -61,9 +115,12 @@ foreach(library IN LISTS plugin_libraries)
         "    {&gnc_plugin_descriptor_${class}, \"gnc_plugin_descriptor_${class}\", ${library_index}},\n")
     endforeach()
   endforeach()
-  string(JOIN ";" source_list ${sources})
-  string(APPEND library_rows "    {\"${library}\", \"${source_list}\",\n"
-    "     \"$<JOIN:$<TARGET_PROPERTY:${library}_static,INCLUDE_DIRECTORIES>,;>\"},\n")
+  gnc_relative_to_source(sources relative_sources)
+  string(JOIN ";" source_list ${relative_sources})
+  gnc_static_include_dirs(${library}_static include_dirs)
+  gnc_relative_to_source(include_dirs relative_include_dirs)
+  string(JOIN ";" include_list ${relative_include_dirs})
+  string(APPEND library_rows "    {\"${library}\", \"${source_list}\",\n     \"${include_list}\"},\n")
   math(EXPR library_index "${library_index} + 1")
 endforeach()
 
@@ -93,7 +150,14 @@ target_link_libraries(gnclab_firmware_host PUBLIC gnclab_run gnclab_scenario gnc
 foreach(library IN LISTS plugin_libraries)
   target_link_libraries(gnclab_firmware_host PRIVATE ${library}_static)
 endforeach()
-# Where the image project and its toolchain files are: the firmware build needs the sources.
 target_compile_definitions(gnclab_firmware_host PRIVATE
-  GNCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GNCLAB_SOURCE_ROOT="share/gnclab/source"
   GNCLAB_EIGEN_INCLUDE_DIRS="$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,;>")
+
+# What an image compiles, where gnclab looks for it (<exe>/../share/gnclab/source): in a build
+# tree a link to the source tree, in an install a copy of the parts an image needs.
+file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/share/gnclab")
+file(CREATE_LINK "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}/share/gnclab/source" SYMBOLIC)
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/firmware" "${PROJECT_SOURCE_DIR}/plugins"
+  DESTINATION share/gnclab/source)
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/plugin_api/include" DESTINATION share/gnclab/source/plugin_api)

@@ -1,5 +1,7 @@
 #include "firmware/generator.hpp"
 
+#include "firmware/image_build.hpp"
+
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -193,17 +195,17 @@ GeneratedImage generate_image(const scenario::Scenario& sc) {
   // Folders outside the gnclab tree (Eigen) are system headers: their warnings are not ours.
   std::string sources, includes, system_includes;
   std::set<std::string> include_set;
+  // Relative paths are gnclab's own (under source_root()); absolute ones are the system's.
   auto include = [&](const std::string& dir) {
     if (!include_set.insert(dir).second) return;
-    (dir.starts_with(GNCLAB_SOURCE_DIR "/") ? includes : system_includes) +=
-        "  " + c_literal(dir) + "\n";
+    (fs::path(dir).is_relative() ? includes : system_includes) +=
+        "  " + c_literal(from_source_root(dir).string()) + "\n";
   };
   // The flight core needs Eigen and the ABI headers whatever the plugins are.
-  for (const std::string& dir : split_list(GNCLAB_EIGEN_INCLUDE_DIRS ";" GNCLAB_SOURCE_DIR "/plugin_api/include"))
-    include(dir);
+  for (const std::string& dir : split_list(GNCLAB_EIGEN_INCLUDE_DIRS ";plugin_api/include")) include(dir);
   for (const std::size_t l : libraries) {
     for (const std::string& s : split_list(catalog_libraries[l].sources))
-      sources += "  " + c_literal(s) + "\n";
+      sources += "  " + c_literal(from_source_root(s).string()) + "\n";
     for (const std::string& dir : split_list(catalog_libraries[l].include_dirs)) include(dir);
   }
   image.plugins_cmake = fmt::format(

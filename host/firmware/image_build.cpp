@@ -27,6 +27,22 @@ std::optional<Board> board_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+fs::path source_root() {
+  static const fs::path root = [] {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? fs::path() : exe.parent_path().parent_path() / GNCLAB_SOURCE_ROOT;
+  }();
+  std::error_code ec;
+  if (root.empty() || !fs::exists(root / "firmware" / "image" / "CMakeLists.txt", ec))
+    throw Error(fmt::format("the firmware sources are not at '{}': building an image needs them beside the "
+                            "gnclab executable (install gnclab with `cmake --install`, which copies them there)",
+                            root.string()));
+  return root;
+}
+
+fs::path from_source_root(const fs::path& path) { return path.is_absolute() ? path : source_root() / path; }
+
 std::optional<Budget> budget_of(Board board) {
   if (board == Board::nano33ble) return Budget{256 * 1024, 64 * 1024};
   return std::nullopt;
@@ -67,10 +83,7 @@ ImageSize read_size(const fs::path& elf, const fs::path& folder) {
 
 BuiltImage build_image(const scenario::Scenario& sc, Board board, const fs::path& out) {
   const fs::path folder = fs::absolute(out);
-  const fs::path source_dir = fs::path(GNCLAB_SOURCE_DIR) / "firmware";
-  if (!fs::exists(source_dir / "image" / "CMakeLists.txt"))
-    throw Error(fmt::format("the firmware sources are not at '{}': building an image needs the "
-                            "gnclab source tree gnclab was built from", source_dir.string()));
+  const fs::path source_dir = source_root() / "firmware";
   const bool arm = board != Board::sitl;
   const fs::path cmake = require("cmake", "cmake");
   require("ninja", "ninja-build");

@@ -13,6 +13,13 @@
 
 namespace gnc::firmware {
 
+// The folder holding what an image compiles (firmware/, plugins/, plugin_api/include): the
+// executable's <prefix>/share/gnclab/source, a copy when installed, a link to the source tree
+// in a build tree. Throws gnc::Error when it is not there.
+std::filesystem::path source_root();
+// `path` as the catalog and generator write it: relative to source_root(), or absolute.
+std::filesystem::path from_source_root(const std::filesystem::path& path);
+
 enum class Board { sitl, qemu_an386, nano33ble };
 const char* board_name(Board board);  // "sitl", "qemu-an386", "nano33ble"
 std::optional<Board> board_from_name(std::string_view name);

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# An installed gnclab builds and flies firmware images on its own: install to a temporary
+# prefix, check that no installed file names the source or the build tree, then, in a private
+# mount namespace where both trees are covered by empty folders, build a SITL image and fly it,
+# and build and fly a qemu-an386 image under QEMU, with the installed gnclab alone.
+# usage: installed_standalone.sh BUILD_DIR SOURCE_DIR   (as root: unshare -m needs it)
+set -euo pipefail
+build=$(cd "$1" && pwd -P) src=$(cd "$2" && pwd -P)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+
+# No installed file names either tree (a path baked in would break once the tree is gone).
+if named=$(grep -rlF -e "$src" -e "$build" "$work/prefix"); then
+  echo "installed files that name the source or build tree:"; echo "$named"; exit 1
+fi
+cp "$src/scenarios/demo/hover_waypoints.toml" "$work/demo.toml"
+
+if [ "$(id -u)" != 0 ]; then echo "needs root for unshare -m (CI runs as root)"; exit 1; fi
+# With the trees covered, anything still reaching into them fails.
+unshare -m bash -euo pipefail -c '
+  mount --make-rprivate /
+  mount -t tmpfs none "$1"
+  [ -d "$2" ] && mount -t tmpfs none "$2" || true
+  [ -z "$(ls -A "$1")" ] || { echo "the source tree is still visible"; exit 1; }
+  gnclab="$3/prefix/bin/gnclab"
+  cd "$3"
+  GNC_PLUGIN_PATH= "$gnclab" firmware sitl demo.toml --duration 5 -o sitl
+  grep -q "\"flown_by\": \"sitl\"" sitl/metrics.json
+  grep -q "\"outcome\": \"completed\"" sitl/metrics.json
+  GNC_PLUGIN_PATH= "$gnclab" firmware pil demo.toml --duration 2 -o pil
+  grep -q "\"outcome\": \"completed\"" pil/metrics.json
+' standalone "$src" "$build" "$work"
+echo "the installed gnclab built and flew SITL and PIL images with the source and build trees hidden"
