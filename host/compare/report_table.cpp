@@ -12,6 +12,8 @@ report::MetricsTable report_table(const Summary& summary) {
     row.runs = v.counts.runs;
     row.outcomes = v.counts.outcomes;
     row.ranked = v.ranked;
+    row.missions_reported = v.counts.missions_reported;
+    row.missions_completed = v.counts.missions_completed;
     for (std::size_t f = 0; f < v.statistics.size(); ++f) {
       const Statistics& s = v.statistics[f];
       report::MetricCell cell;

@@ -146,14 +146,25 @@ std::vector<Outcome> shown_outcomes(const Summary& summary) {
   return shown;
 }
 
+bool any_mission(const Summary& summary) {
+  return std::any_of(summary.variants.begin(), summary.variants.end(),
+                     [](const VariantSummary& v) { return v.counts.missions_reported > 0; });
+}
+
+// The count tables: success rate, the mission's count where a guidance reports one (what a GNC
+// person asks first: did it get there), then the outcomes.
 std::vector<std::vector<std::string>> count_rows(const Summary& summary) {
   const std::vector<Outcome> shown = shown_outcomes(summary);
+  const bool mission = any_mission(summary);
   std::vector<std::string> header = {"variant", "success"};
+  if (mission) header.emplace_back("mission completed");
   for (Outcome o : shown) header.emplace_back(run::outcome_label(o));
   std::vector<std::vector<std::string>> rows = {header};
   for (const VariantSummary& v : summary.variants) {
     std::vector<std::string> row = {v.name + (v.ranked ? "" : "!"),
                                     percent(v.counts[Outcome::completed], v.counts.runs)};
+    if (mission)
+      row.push_back(v.counts.missions_reported ? of_runs(v.counts.missions_completed, v.counts.runs) : "-");
     for (Outcome o : shown) row.push_back(of_runs(v.counts[o], v.counts.runs));
     rows.push_back(std::move(row));
   }
@@ -240,14 +251,14 @@ Summary summarize(const std::vector<std::string>& variant_names, const std::vect
       if (r.variant != v) continue;
       ++s.counts.runs;
       ++s.counts.outcomes[std::size_t(r.outcome)];
+      if (const run::Figure* mission = find_figure(r, "mission_completed")) {
+        ++s.counts.missions_reported;
+        s.counts.missions_completed += mission->value == 1;
+      }
     }
     // Ranked: every run completed, and completed its mission where its guidance reports one
     // (ABI 1.1 report_mission): a variant that never reaches the waypoints is not "best".
-    s.ranked = s.counts.all_completed() &&
-               std::none_of(runs.begin(), runs.end(), [&](const RunOutcome& r) {
-                 const run::Figure* mission = r.variant == v ? find_figure(r, "mission_completed") : nullptr;
-                 return mission && mission->value != 1;
-               });
+    s.ranked = s.counts.all_completed() && s.counts.missions_completed == s.counts.missions_reported;
     for (const FigureInfo& f : summary.figures) {
       std::vector<double> values;
       for (const RunOutcome& r : runs)
@@ -368,6 +379,12 @@ std::string format_summary_csv(const Summary& summary) {
                          v.counts.runs, n, v.counts.runs ? exact_number(double(n) / double(v.counts.runs)) : "",
                          int(v.ranked), csv_schema_version);
     }
+    // The mission as a count of its own, as the outcomes: the runs that completed it.
+    if (v.counts.missions_reported)
+      csv += fmt::format("{},missions_completed,runs,{},{},,,,{},,,,,{},0,{}\n", csv_field(v.name), v.counts.runs,
+                         v.counts.missions_completed,
+                         exact_number(double(v.counts.missions_completed) / double(v.counts.runs)), int(v.ranked),
+                         csv_schema_version);
     for (std::size_t f = 0; f < summary.figures.size(); ++f) {
       const Statistics& s = v.statistics[f];
       csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(v.name),
@@ -413,6 +430,8 @@ std::string format_summary_json(const Summary& summary, const Plan& plan,
                         {"runs", v.counts.runs},
                         {"success_rate", json::number(success)},
                         {"ranked", v.ranked},
+                        {"missions_reported", v.counts.missions_reported},
+                        {"missions_completed", v.counts.missions_completed},
                         {"outcomes", std::move(outcomes)},
                         {"figures", std::move(stats)}});
   }

@@ -45,6 +45,9 @@ struct Counts {
   std::array<std::size_t, run::outcome_count> outcomes{};
   std::size_t operator[](Outcome o) const { return outcomes[std::size_t(o)]; }
   bool all_completed() const { return runs > 0 && (*this)[Outcome::completed] == runs; }
+  // The runs whose guidance reported its mission (ABI 1.1 report_mission: the metric
+  // mission_completed), and those of them that completed it, whatever the run's outcome.
+  std::size_t missions_reported = 0, missions_completed = 0;
 };
 
 struct VariantSummary {

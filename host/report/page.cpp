@@ -103,7 +103,7 @@ std::string metrics_table(const MetricsTable& table) {
   for (const MetricsRow& row : table.rows)
     out += row.ranked || table.best_rule.empty()
                ? fmt::format("<th>{}</th>", escape_html(row.label))
-               : fmt::format("<th class=\"unranked\" title=\"not every run completed: never marked best\">{}!</th>",
+               : fmt::format("<th class=\"unranked\" title=\"not every run completed its flight and mission: never marked best\">{}!</th>",
                              escape_html(row.label));
   out += "</tr></thead>\n<tbody>\n";
   const bool statistics = std::any_of(table.rows.begin(), table.rows.end(), [](const MetricsRow& r) { return r.runs > 1; });
@@ -115,6 +115,17 @@ std::string metrics_table(const MetricsTable& table) {
                          percent(ok, row.runs));
     }
     out += "</tr>\n";
+    // Did it get there: the runs that completed the mission their guidance reports (ABI 1.1).
+    if (std::any_of(table.rows.begin(), table.rows.end(), [](const MetricsRow& r) { return r.missions_reported > 0; })) {
+      out += "<tr data-metric=\"missions_completed\"><th title=\"the runs whose guidance reported its mission "
+             "complete (e.g. the last waypoint reached)\">mission completed</th><td>runs</td>";
+      for (const MetricsRow& row : table.rows)
+        out += row.missions_reported
+                   ? fmt::format("<td{}>{}/{} <small>{}</small></td>", row.missions_completed < row.runs ? " class=\"bad\"" : "",
+                                 row.missions_completed, row.runs, percent(row.missions_completed, row.runs))
+                   : std::string("<td>-</td>");
+      out += "</tr>\n";
+    }
     for (std::size_t i = 1; i < run::outcome_count; ++i) {
       const bool any = std::any_of(table.rows.begin(), table.rows.end(), [&](const MetricsRow& r) { return r.outcomes[i] > 0; });
       if (!any && run::Outcome(i) != run::Outcome::crashed) continue;

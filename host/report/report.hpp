@@ -64,6 +64,8 @@ struct MetricsRow {
   std::array<std::size_t, run::outcome_count> outcomes{};  // how many runs ended each way
   bool ranked = true;  // may be marked best (every run completed)
   std::vector<MetricCell> cells;  // one per MetricsTable::columns
+  // Runs whose guidance reported its mission (ABI 1.1), and those of them that completed it.
+  std::size_t missions_reported = 0, missions_completed = 0;
 };
 
 struct MetricsTable {

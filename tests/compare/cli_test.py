@@ -355,6 +355,17 @@ def check_honest_summary(folder):
     for v in summary["variants"]:
         if f"{v['outcomes']['completed']}/{v['runs']}" not in success.group(1):
             fail(f"{folder}/report.html: the success row lacks {v['name']}'s {v['outcomes']['completed']}/{v['runs']}")
+    # The missions completed, counted from the runs' own mission_completed, in summary.json and
+    # in the report's row (where a guidance reports its mission).
+    mission_row = re.search(r'<tr data-metric="missions_completed">(.*?)</tr>', report)
+    for v in summary["variants"]:
+        reported = [x for x in rows(folder) if x["variant"] == v["name"] and x.get("mission_completed", "") != ""]
+        done = sum(x["mission_completed"] == "1" for x in reported)
+        if (v["missions_reported"], v["missions_completed"]) != (len(reported), done):
+            fail(f"{folder}: {v['name']}: summary.json missions {v['missions_completed']}/{v['missions_reported']}, "
+                 f"runs.csv {done}/{len(reported)}")
+        if reported and (not mission_row or f"{done}/{v['runs']}" not in mission_row.group(1)):
+            fail(f"{folder}/report.html: no mission row with {v['name']}'s {done}/{v['runs']}")
     return failed
 
 
@@ -370,7 +381,13 @@ def shipped_scenarios_run():
         if r.returncode not in (0, 3) or "wrote" not in r.stdout:
             fail(f"{f}: exit {r.returncode}\n{r.stdout}\n{r.stderr}")
         failed = check_honest_summary(f"{OUT}/{name}")
-        print(f"{f}: variants with failed runs: {sorted(failed) or 'none'}")
+        print(f"{f}: variants with failed runs or unfinished missions: {sorted(failed) or 'none'}")
+        if name == "thesis_controllers":
+            # pid_inner ignores the reference's x and y (scenario header): it never reaches the
+            # square's first corner, so it is never ranked, let alone best, whatever it costs.
+            inner = [x for x in rows(f"{OUT}/{name}") if x["variant"] == "pid_inner"]
+            if any(x["mission_completed"] == "1" for x in inner) or "pid_inner" not in failed:
+                fail(f"pid_inner: missions {[x['mission_completed'] for x in inner]}, ranked: {'pid_inner' not in failed}")
 
 
 if __name__ == "__main__":

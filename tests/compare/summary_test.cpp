@@ -141,6 +141,29 @@ TEST_CASE("compare marks best only a clear, meaningful difference between fully 
   }
 }
 
+TEST_CASE("compare counts the runs that completed their mission, in every run's outcome") {
+  // a: 4 runs; seeds 2 and 3 never reach the last waypoint, seed 4 reaches it and crashes later.
+  // b: its guidance reports no mission.
+  std::vector<RunOutcome> a = completed_runs(0, {0.1, 0.2, 0.3, 0.4});
+  a[3].outcome = Outcome::crashed;
+  for (RunOutcome& r : a) r.figures.push_back({"mission_completed", r.seed == 2 || r.seed == 3 ? 0.0 : 1.0, ""});
+  const Summary s = summarize({"a", "b"}, joined({a, completed_runs(1, {0.1, 0.2})}));
+  CHECK(s.variants[0].counts.missions_reported == 4);
+  CHECK(s.variants[0].counts.missions_completed == 2);
+  CHECK(s.variants[1].counts.missions_reported == 0);
+  CHECK_FALSE(s.variants[0].ranked);
+  CHECK(s.variants[1].ranked);  // no mission reported: the flights alone decide
+  const std::string table = format_table(s);
+  const std::string header = table.substr(0, table.find('\n'));
+  CHECK(header.find("success  mission completed  completed") != std::string::npos);
+  const std::string row_a = table.substr(table.find("\na!") + 1, table.find('\n', table.find("\na!") + 1) - table.find("\na!") - 1);
+  CHECK(row_a.find("75 %") != std::string::npos);  // 3 of 4 flights completed...
+  CHECK(row_a.find("2/4") != std::string::npos);   // ...2 of 4 missions
+  const std::string csv = format_summary_csv(s);
+  CHECK(csv.find("a,missions_completed,runs,4,2,,,,0.5,") != std::string::npos);
+  CHECK(csv.find("b,missions_completed") == std::string::npos);
+}
+
 TEST_CASE("compare prints an aligned table") {
   const Summary s = summarize({"first", "second_variant_with_a_long_name"},
                               {run(0, 1, Outcome::completed, 0.25), run(1, 1, Outcome::completed, 0.5)});
