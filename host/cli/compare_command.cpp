@@ -28,9 +28,12 @@ the same draw for a seed (format: scenarios/README.md, "Compare").)";
 
 constexpr const char* compare_footer = R"(Writes into DIR: <variant>/seed_<n>/ (log.csv, metrics.json) for every run, runs.csv (one row
 per run), summary.csv, summary.json and summary.md (schemas: host/compare/README.md), and
-report.html (every variant's plots overlaid, Monte Carlo as mean and min-max band), and prints
-per variant the mean, standard deviation and worst case of every metric over its completed
-runs, the best of the variants marked '*', and the runs that did not complete, with the cause.
+report.html (every variant's plots overlaid; Monte Carlo as each variant's median, its 10-90 %
+band and up to 50 runs' own traces, and the CDFs of the headline metrics; a runs table linking
+each run's folder, and the own report.html written for the traced runs and the first 50 that
+did not complete), and prints per variant the success and mission counts, the median with its
+95 % interval, mean, standard deviation and worst case of every metric over its completed runs,
+the best of the variants marked '*' by one stated rule, and the runs that did not complete.
 Ctrl-C (or SIGTERM) stops the runs under way (their logs keep what they flew), starts no more,
 and writes all of the above for the runs so far (the others' outcome: interrupted); a second
 Ctrl-C ends at once.
@@ -92,7 +95,7 @@ report::ReportInput report_input(const compare::Plan& plan, const compare::Summa
     const fs::path log = r.folder / "log.csv";
     in.runs.push_back({plan.variants[r.variant].name, r.seed, fs::exists(log) ? log : fs::path(),
                        read_text_file(r.folder / "metrics.json").value_or(""), compare::outcome_name(r.outcome),
-                       r.message});
+                       r.message, r.folder, false, r.end_time_s});
   }
   in.metrics = compare::report_table(summary);
   return in;
@@ -148,7 +151,9 @@ int compare(CompareArgs a) {
   const std::string failures = compare::format_failures(plan, runs, 20);
   if (!failures.empty()) fmt::print("\nruns that did not complete:\n{}", failures);
   // Last: the results above are already written when the report fails.
-  report::write_report(report_input(plan, summary, runs), a.output / "report.html");
+  report::ReportInput input = report_input(plan, summary, runs);
+  compare::write_run_reports(plan, runs, input);
+  report::write_report(input, a.output / "report.html");
   fmt::print("wrote {} (report.html, summary.md, summary.csv, summary.json, runs.csv)\n",
              a.output.string());
   if (interrupted) return 128 + interrupt.signal();  // as the shell reports it

@@ -1,5 +1,8 @@
 #include "compare/report_table.hpp"
 
+#include <fmt/format.h>
+#include <set>
+
 namespace gnc::compare {
 
 report::MetricsTable report_table(const Summary& summary) {
@@ -31,6 +34,27 @@ report::MetricsTable report_table(const Summary& summary) {
   }
   table.best_rule = best_rule;
   return table;
+}
+
+void write_run_reports(const Plan& plan, const std::vector<RunOutcome>& runs, report::ReportInput& input) {
+  const std::vector<std::size_t> traced = report::traced_runs(input.runs);
+  std::set<std::size_t> chosen(traced.begin(), traced.end());
+  std::size_t failed = 0;
+  for (std::size_t i = 0; i < runs.size() && failed < failed_run_reports; ++i)
+    if (runs[i].outcome != Outcome::completed && !input.runs[i].log_csv.empty()) {
+      chosen.insert(i);
+      ++failed;
+    }
+  for (std::size_t i : chosen) {
+    const Variant& variant = plan.variants[runs[i].variant];
+    report::ReportInput own;
+    own.scenario_name = variant.scenario.name;
+    own.title = fmt::format("gnclab report: {} seed {}", variant.name, runs[i].seed);
+    own.scenario_text = variant.scenario.text;
+    own.runs.push_back(input.runs[i]);
+    report::write_report(own, runs[i].folder / "report.html");
+    input.runs[i].own_report = true;
+  }
 }
 
 }  // namespace gnc::compare

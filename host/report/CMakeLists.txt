@@ -16,7 +16,7 @@ add_custom_command(OUTPUT "${assets_cpp}"
   DEPENDS ${asset_files} "${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake"
   COMMENT "Embedding uPlot and the report page" VERBATIM)
 
-add_library(gnclab_report STATIC report.cpp page.cpp layout.cpp decimate.cpp csv_reader.cpp
+add_library(gnclab_report STATIC report.cpp page.cpp layout.cpp decimate.cpp csv_reader.cpp cdf.cpp
   "${assets_cpp}")
 # gnclab_run: the metrics' own rule for "never" (run::never_happened).
 target_link_libraries(gnclab_report PUBLIC gnclab_common fmt::fmt PRIVATE gnclab_run)

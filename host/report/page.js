@@ -12,23 +12,32 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
   const kindColour = {truth: "#1f77b4", estimate: "#ff7f0e", reference: "#222222", error: "#d62728",
                       command: "#ff7f0e", actual: "#1f77b4", signal: "#6a3d9a"};
   const kindDash = {estimate: [6, 3], reference: [2, 3], command: [6, 3]};
-  // The reference comes from the scenario, the same for every group: drawn once, in its own
-  // colour.
-  const shared = kind => single || kind === "reference";
-  const style = (kind, g) => ({
-    stroke: shared(kind) ? kindColour[kind] : palette[g % palette.length], dash: kindDash[kind], width: 1.5,
+  // Monte Carlo: the median over every run (with its 10-90 % band and a few runs' own traces).
+  const values = d => report.band ? d.median : d;
+  // Each group's own reference: drawn where it differs from every group's before it (variants
+  // may fly other waypoints). When all groups share one it is drawn once, in its own colour.
+  const sameCurve = (g, k, signals) => JSON.stringify(groups[g].t) === JSON.stringify(groups[k].t) &&
+      signals.every(x => JSON.stringify(values(groups[g].data[x])) === JSON.stringify(values(groups[k].data[x])));
+  const referenceCache = {};
+  const referenceGroups = s => {
+    const signals = [s.signal, s.signal_y].filter(x => x), key = signals.join("|");
+    return referenceCache[key] ??= groups.map((group, g) => g).filter(g =>
+      signals.every(x => groups[g].data[x]) && !groups.slice(0, g).some((o, k) =>
+        signals.every(x => o.data[x]) && sameCurve(g, k, signals)));
+  };
+  const shared = s => single || (s.kind === "reference" && referenceGroups(s).length <= 1);
+  const style = (s, g) => ({
+    stroke: shared(s) ? kindColour[s.kind] : palette[g % palette.length], dash: kindDash[s.kind], width: 1.5,
   });
   // Long variant names would make every legend as wide as the page: the charts then say V1,
   // V2, ... and one table above them gives the full names.
   const shortNames = groups.length > 1 && groups.some(g => g.name.length > 12);
   const groupName = g => shortNames ? `V${g + 1}` : groups[g].name;
-  const label = (s, group, g) => shared(s.kind) ? s.label : `${groupName(g)} ${s.label}`;
-  const drawn = (s, g) => s.kind !== "reference" || g === 0;
+  const label = (s, group, g) => shared(s) ? s.label : `${groupName(g)} ${s.label}`;
+  const drawn = (s, g) => s.kind !== "reference" || referenceGroups(s).includes(g);
   // With several runs per group the band shows the spread; for reference and estimate the
   // mean alone keeps the chart readable.
   const banded = kind => kind !== "reference" && kind !== "estimate";
-  // Monte Carlo: the median over every run (with its 10-90 % band and a few runs' own traces).
-  const values = d => report.band ? d.median : d;
   const traceStyle = g => ({class: "trace", stroke: palette[g % palette.length] + "40", width: 0.6, spanGaps: true});
   // Four significant digits at any magnitude (uPlot's default rounds 0.0004 N m to 0).
   const number = v => v == null ? "--" : v === 0 ? "0" : Math.abs(v) < 1e-3 || Math.abs(v) >= 1e6
@@ -114,7 +123,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       for (const s of chart.series) {
         const d = group.data[s.signal];
         if (!d || !drawn(s, g)) continue;
-        const st = style(s.kind, g);
+        const st = style(s, g);
         table.push(values(d));
         series.push({label: label(s, group, g), value: (u, v) => number(v), ...st});
         (s.kind === "reference" ? references : mine).push(values(d));
@@ -143,6 +152,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     });
     // For the browser test: how many per-seed traces and percentile bands this chart holds.
     el.dataset.traces = String(series.filter(x => x.class === "trace").length);
+    el.dataset.references = String(references.length);
     el.dataset.bands = String(bands.length);
     const span = minimumSpan[chart.unit] ?? 1e-6;
     el.dataset.minimumSpan = String(span);
@@ -213,7 +223,9 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     const series = [{}], data = [null];
     let lo = [Infinity, Infinity], hi = [-Infinity, -Infinity], labelled = null;  // [east, north]
     const perGroup = [];
+    let referenceCount = 0;
     const add = (xy, t, s, g, props) => {
+      if (s.kind === "reference") referenceCount++;
       let e = perGroup.find(p => p.g === g);
       if (!e) perGroup.push(e = {g, paths: []});
       e.paths.push(xy);
@@ -230,7 +242,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
           // Monte Carlo: the runs' own paths, truth only; a median of positions is a path
           // nobody flew.
           if (s.kind !== "truth") {
-            if (s.kind === "reference") add([values(east), values(north)], group.t, s, -1, {label: label(s, group, g), ...style(s.kind, g)});
+            if (s.kind === "reference") add([values(east), values(north)], group.t, s, -1, {label: label(s, group, g), ...style(s, g)});
             continue;
           }
           (group.traces || []).forEach((trace, k) => {
@@ -241,7 +253,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
           });
           continue;
         }
-        add([values(east), values(north)], group.t, s, g, {label: label(s, group, g), ...style(s.kind, g)});
+        add([values(east), values(north)], group.t, s, g, {label: label(s, group, g), ...style(s, g)});
       }
     });
     // Robust limits as on the time charts: a diverged group is left off the scale and named.
@@ -278,6 +290,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
         ready: [u => u.batch(() => { u.setScale("x", {min: null, max: null}); u.setScale("y", {min: null, max: null}); })],
       },
     }, data, el);
+    el.dataset.references = String(referenceCount);
     el.dataset.horizontal = "east";
     el.dataset.vertical = "north";
   }
@@ -296,11 +309,152 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     if (first) first.parentNode.insertBefore(table, first);
   }
 
+  // The CDF of a headline metric over each variant's runs: the share of all its runs (failed
+  // ones included, so a variant with failures never reaches 1) whose value is at most x.
+  function cdfChart(el, cdf) {
+    const series = [{}], data = [null], empty = [];
+    let lo = Infinity, hi = -Infinity;
+    cdf.variants.forEach((v, k) => {
+      // The variant's colour and name as on the other charts (a variant none of whose runs
+      // left a log has no group there).
+      const found = groups.findIndex(group => group.name === v.variant), g = found < 0 ? k : found;
+      const name = found < 0 ? v.variant : groupName(g);
+      if (!v.x.length) return empty.push(`${name} (0 of ${v.runs} runs)`);
+      // The staircase: up at each value, across to the next.
+      const xs = [v.x[0]], ps = [0];
+      v.x.forEach((x, i) => { xs.push(x, v.x[i + 1] ?? x); ps.push(v.p[i], v.p[i]); });
+      lo = Math.min(lo, v.x[0]);
+      hi = Math.max(hi, v.x[v.x.length - 1]);
+      data.push([xs, ps]);
+      series.push({label: `${name} (${v.runs} runs)`, stroke: palette[g % palette.length], width: 1.5,
+                   paths: polyline, points: {show: false}, facets: [{scale: "x", auto: true}, {scale: "y", auto: true}]});
+    });
+    const span = minimumSpan[cdf.unit] ?? 1e-6;
+    el.dataset.curves = String(data.length - 1);
+    new uPlot({
+      mode: 2, width: el.clientWidth, height: 240, title: `${cdf.name} [${cdf.unit}]`.replace(" []", ""), series,
+      legend: {live: false},
+      scales: {x: {time: false, range: () => spanned(lo, hi, span)}, y: {range: () => [0, 1]}},
+      axes: [{label: `${cdf.name} ${cdf.unit ? `[${cdf.unit}]` : ""}`, labelSize: 20, values: ticks},
+             {label: "share of runs", labelSize: 20, size: axisSize, values: ticks}],
+      hooks: {draw: [u => recordAxes(u, el)]},
+    }, data, el);
+    // A variant without a single value (every run failed) has no curve: it is named instead.
+    el.dataset.empty = String(empty.length);
+    if (empty.length) {
+      const note = el.appendChild(document.createElement("p"));
+      note.className = "hint";
+      note.textContent = `no value: ${empty.join(", ")}`;
+    }
+  }
+
+  function cdfSection() {
+    if (!report.cdfs || !report.cdfs.length) return 0;
+    const section = document.createElement("section");
+    section.className = "charts";
+    section.id = "section-cdf";
+    section.innerHTML = "<h2>Distributions over the seeds (CDF)</h2><p class=\"hint\">Each variant's share of " +
+      "all its runs whose value is at most x, from its completed runs: a variant with failed runs " +
+      "stops below 1.</p><div class=\"grid\"></div>";
+    const first = document.querySelector("section.charts");
+    first ? first.parentNode.insertBefore(section, first) : document.body.appendChild(section);
+    const grid = section.querySelector(".grid");
+    for (const cdf of report.cdfs) {
+      const el = document.createElement("div");
+      el.className = "chart cdf";
+      el.id = `chart-cdf_${cdf.name}`;
+      grid.appendChild(el);
+      cdfChart(el, cdf);
+    }
+    return report.cdfs.length;
+  }
+
+  // Every run with its outcome and headline metrics, a page at a time (10^5 runs stay usable),
+  // filtered by variant and outcome and sorted by any column; each links to its folder's files
+  // and, where the compare wrote one, to the run's own report.
+  function runsTable() {
+    const runs = report.runs;
+    if (!runs || !runs.rows.length) return;
+    const pageSize = 100, fixed = 8;  // variant, seed, outcome, end, folder, own report, message, mission
+    const mission = runs.rows.some(r => r[7] !== null);
+    const section = document.createElement("section");
+    section.id = "runs";
+    section.dataset.rows = String(runs.rows.length);
+    section.innerHTML = "<h2>Runs</h2><p class=\"controls\"><label>variant <select class=\"variant\"></select></label> " +
+      "<label>outcome <select class=\"outcome\"></select></label> <button class=\"previous\">&lt;</button> " +
+      "<span class=\"shown\"></span> <button class=\"next\">&gt;</button> <span class=\"hint\">click a heading to sort</span></p>" +
+      "<table class=\"runs\"><thead><tr></tr></thead><tbody></tbody></table>";
+    const metrics = document.getElementById("metrics");
+    metrics.parentNode.insertBefore(section, metrics.nextSibling);
+    const option = (select, value, text) => { const o = document.createElement("option"); o.value = value; o.textContent = text; select.appendChild(o); };
+    const variantSelect = section.querySelector(".variant"), outcomeSelect = section.querySelector(".outcome");
+    option(variantSelect, "", "all");
+    runs.variants.forEach((name, v) => option(variantSelect, String(v), name));
+    option(outcomeSelect, "", "all");
+    for (const o of [...new Set(runs.rows.map(r => r[2]))]) option(outcomeSelect, o, o.replace("_", " "));
+    // Columns: [heading, value of a row for sorting, cell text].
+    const shown = v => v === null ? "-" : v === "never" ? "never" : number(v);
+    const columns = [["variant", r => r[0], r => runs.variants[r[0]]], ["seed", r => r[1], r => String(r[1])],
+                     ["outcome", r => r[2], r => r[2].replace("_", " ")],
+                     ["ended [s]", r => r[3], r => shown(r[3])]];
+    if (mission) columns.push(["mission", r => r[7] === null ? -1 : +r[7], r => r[7] === null ? "-" : r[7] ? "completed" : "not completed"]);
+    runs.metrics.forEach((m, i) => columns.push([`${m.name}${m.unit ? ` [${m.unit}]` : ""}`,
+      r => typeof r[fixed + i] === "number" ? r[fixed + i] : Infinity, r => shown(r[fixed + i])]));
+    columns.push(["message", r => r[6], r => r[6]]);
+    const head = section.querySelector("thead tr");
+    let sortBy = -1, descending = false, start = 0;
+    columns.forEach(([title], c) => {
+      const th = document.createElement("th");
+      th.textContent = title;
+      th.addEventListener("click", () => { descending = sortBy === c && !descending; sortBy = c; start = 0; draw(); });
+      head.appendChild(th);
+    });
+    head.appendChild(document.createElement("th")).textContent = "files";
+    const body = section.querySelector("tbody");
+    function draw() {
+      const v = variantSelect.value, o = outcomeSelect.value;
+      let rows = runs.rows.filter(r => (v === "" || r[0] === +v) && (o === "" || r[2] === o));
+      if (sortBy >= 0) {
+        const key = columns[sortBy][1];
+        rows = rows.map(r => [key(r), r]).sort((a, b) => (a[0] < b[0] ? -1 : a[0] > b[0] ? 1 : 0) * (descending ? -1 : 1)).map(x => x[1]);
+      }
+      start = Math.min(start, Math.max(0, rows.length - 1 - (rows.length - 1) % pageSize));
+      body.replaceChildren(...rows.slice(start, start + pageSize).map(r => {
+        const tr = document.createElement("tr");
+        if (r[2] !== "completed") tr.className = "bad";
+        for (const [, , text] of columns) tr.appendChild(document.createElement("td")).textContent = text(r);
+        const files = tr.appendChild(document.createElement("td"));
+        const link = (name, text) => {
+          const a = files.appendChild(document.createElement("a"));
+          a.href = `${r[4].split("/").map(encodeURIComponent).join("/")}/${name}`;
+          a.textContent = text;
+          files.append(" ");
+        };
+        if (r[4]) {
+          if (r[5]) link("report.html", "report");
+          link("metrics.json", "metrics");
+          link("log.csv", "log");
+        }
+        return tr;
+      }));
+      section.querySelector(".shown").textContent = rows.length
+          ? `${start + 1}-${Math.min(start + pageSize, rows.length)} of ${rows.length}` : "none";
+      section.dataset.shown = String(Math.min(pageSize, rows.length - start));
+    }
+    section.querySelector(".previous").addEventListener("click", () => { start = Math.max(0, start - pageSize); draw(); });
+    section.querySelector(".next").addEventListener("click", () => { start += pageSize; draw(); });
+    variantSelect.addEventListener("change", () => { start = 0; draw(); });
+    outcomeSelect.addEventListener("change", () => { start = 0; draw(); });
+    draw();
+  }
+
   let rendered = 0;
   for (const chart of report.charts) {
     const el = document.getElementById(`chart-${chart.id}`);
     (chart.xy ? xyChart : timeChart)(el, chart);
     rendered++;
   }
+  rendered += cdfSection();
+  runsTable();
   document.body.dataset.chartsRendered = String(rendered);
 })();

@@ -13,10 +13,10 @@
 
 #include "common/error.hpp"
 #include "common/json.hpp"
+#include "report/cdf.hpp"
 #include "report/csv_reader.hpp"
 #include "report/decimate.hpp"
 #include "common/text_file.hpp"
-#include "run/metrics.hpp"
 #include "report/layout.hpp"
 #include "report/page.hpp"
 #include "run/metrics.hpp"
@@ -135,9 +135,9 @@ struct GroupData {
 // percentiles take every run), each at this many points: the page stays small at 10^5 runs.
 constexpr std::size_t trace_budget = 50, trace_bins = 250;
 
-// Which runs of a group are drawn as traces: `count` spread evenly over the group's runs in
-// their order (a compare's: by seed), the first and the last included. Deterministic.
-std::vector<std::size_t> traced_runs(std::size_t runs, std::size_t count) {
+// Which of a group's `runs` are drawn as traces: `count` spread evenly over them in their order
+// (a compare's: by seed), the first and the last included.
+std::vector<std::size_t> evenly_spread(std::size_t runs, std::size_t count) {
   std::vector<std::size_t> picked;
   if (runs == 0 || count == 0) return picked;
   if (count >= runs) count = runs;
@@ -169,13 +169,12 @@ GroupData line_data(const Group& group, const std::vector<SignalSpec>& signals) 
 
 // Every group on the same bins, from t = 0 to the end of the longest run, so groups line up.
 GroupData band_data(const Group& group, const std::vector<SignalSpec>& signals, const TimeBins& bins,
-                    const TimeBins& trace_grid, std::size_t traces) {
+                    const TimeBins& trace_grid, const std::set<const ReportRun*>& traced) {
   BandAccumulator accumulator(signals.size(), bins);
-  const std::vector<std::size_t> traced = traced_runs(group.runs.size(), traces);
   std::vector<std::pair<uint64_t, Decimated>> trace_data;
   for (std::size_t r = 0; r < group.runs.size(); ++r) {
     const ReportRun* run = group.runs[r];
-    const bool trace = std::find(traced.begin(), traced.end(), r) != traced.end();
+    const bool trace = traced.count(run) > 0;
     std::optional<BinMeans> means;
     if (trace) means.emplace(signals.size(), trace_grid);
     RunReader reader(run->log_csv, signals);
@@ -319,7 +318,127 @@ MetricsTable table_from_runs(const std::vector<ReportRun>& runs) {
   return table;
 }
 
+// The metrics a researcher asks about first: the runs table shows them for every run, and a
+// Monte Carlo report draws their CDFs over each variant's runs.
+constexpr const char* headline_metrics[] = {"mission_time", "position_rms_error", "position_max_error",
+                                            "max_tilt", "moment_rms", "time_saturated"};
+
+// Each run's headline figures, by name, from its metrics.json (none when it has none).
+std::vector<std::map<std::string, run::Figure>> headline_figures(const std::vector<ReportRun>& runs) {
+  std::vector<std::map<std::string, run::Figure>> out(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i].metrics_json.empty()) continue;
+    RunMetrics m;
+    try {
+      m = parse_metrics_json(runs[i].metrics_json);
+    } catch (const Error& e) {
+      throw Error(fmt::format("metrics.json of '{}' seed {}: {}", runs[i].variant, runs[i].seed, e.what()));
+    }
+    for (const RunMetrics::Metric& metric : m.metrics)
+      if (metric.name == "mission_completed" ||
+          std::find(std::begin(headline_metrics), std::end(headline_metrics), metric.name) != std::end(headline_metrics))
+        out[i].emplace(metric.name, run::Figure{metric.name, metric.value, metric.unit});
+  }
+  return out;
+}
+
+// A link from the report's folder to `target`, with '/' separators; empty when there is none.
+std::string relative_link(const fs::path& target, const fs::path& html_file) {
+  if (target.empty()) return "";
+  const fs::path from = fs::absolute(html_file).lexically_normal().parent_path();
+  return fs::absolute(target).lexically_normal().lexically_relative(from).generic_string();
+}
+
+// A figure for display and sorting in the runs table: 6 significant digits (the table shows 4;
+// runs.csv and metrics.json keep every digit) keep a row near 100 bytes.
+json::Json display_number(double value) {
+  return std::isfinite(value) ? json::Json(std::stod(fmt::format("{:.6g}", value))) : json::number(value);
+}
+
+// The runs table's data: {variants, metrics: [{name, unit}], rows: [[variant index, seed,
+// outcome, end time, folder link, own report, message, mission completed, figures...]]}; a
+// figure that never happened is "never", one without a value null. Compact: 10^5 runs are
+// about 10 MB, drawn a page at a time by page.js.
+json::Json runs_data(const std::vector<ReportRun>& runs, const std::vector<std::map<std::string, run::Figure>>& figures,
+                     const fs::path& html_file) {
+  std::vector<std::string> variants;
+  json::Json metrics = json::Json::array(), rows = json::Json::array();
+  std::vector<std::string> shown;
+  for (const char* name : headline_metrics)
+    for (const auto& f : figures)
+      if (const auto it = f.find(name); it != f.end()) {
+        metrics.push_back({{"name", name}, {"unit", it->second.unit}});
+        shown.push_back(name);
+        break;
+      }
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const ReportRun& r = runs[i];
+    auto v = std::find(variants.begin(), variants.end(), r.variant);
+    if (v == variants.end()) v = variants.insert(v, r.variant);
+    const std::optional<run::Outcome> outcome = run::outcome_from_text(r.status);
+    const auto mission = figures[i].find("mission_completed");
+    json::Json row = {std::size_t(v - variants.begin()), r.seed,
+                      outcome ? std::string(run::outcome_id(*outcome)) : r.status,
+                      display_number(r.end_time_s), relative_link(r.folder, html_file), r.own_report, r.message,
+                      mission == figures[i].end() ? json::Json() : json::Json(mission->second.value == 1)};
+    for (const std::string& name : shown) {
+      const auto it = figures[i].find(name);
+      if (it == figures[i].end() || std::isnan(it->second.value)) row.push_back(nullptr);
+      else if (run::never_happened(it->second)) row.push_back("never");
+      else row.push_back(display_number(it->second.value));
+    }
+    rows.push_back(std::move(row));
+  }
+  return {{"variants", variants}, {"metrics", std::move(metrics)}, {"rows", std::move(rows)}};
+}
+
+// Per headline metric, each variant's CDF over all its runs (report/cdf.hpp), from the
+// completed runs' values as the statistics take them: [{name, unit, variants: [{variant, runs,
+// x, p}]}], every variant with runs (those without a value have empty x and p).
+json::Json cdf_data(const std::vector<ReportRun>& runs, const std::vector<std::map<std::string, run::Figure>>& figures) {
+  std::vector<std::string> variants;
+  for (const ReportRun& r : runs)
+    if (std::find(variants.begin(), variants.end(), r.variant) == variants.end()) variants.push_back(r.variant);
+  json::Json out = json::Json::array();
+  for (const char* name : headline_metrics) {
+    json::Json per_variant = json::Json::array();
+    std::string unit;
+    bool any = false;
+    for (const std::string& variant : variants) {
+      std::vector<double> values;
+      std::size_t count = 0;
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        if (runs[i].variant != variant) continue;
+        ++count;
+        const auto it = figures[i].find(name);
+        if (it == figures[i].end() || run::outcome_from_text(runs[i].status) != run::Outcome::completed) continue;
+        unit = it->second.unit;
+        if (!run::never_happened(it->second)) values.push_back(it->second.value);
+      }
+      const Cdf cdf = empirical_cdf(std::move(values), count);
+      any = any || !cdf.x.empty();
+      json::Json x = json::Json::array(), p = json::Json::array();
+      for (double v : cdf.x) x.push_back(json::number(v));
+      for (double v : cdf.p) p.push_back(json::number(v));
+      per_variant.push_back({{"variant", variant}, {"runs", count}, {"x", std::move(x)}, {"p", std::move(p)}});
+    }
+    if (any) out.push_back({{"name", name}, {"unit", unit}, {"variants", std::move(per_variant)}});
+  }
+  return out;
+}
+
 }  // namespace
+
+std::vector<std::size_t> traced_runs(const std::vector<ReportRun>& runs) {
+  const std::vector<Group> groups = drawn_groups(runs);
+  std::vector<std::size_t> traced;
+  if (std::none_of(groups.begin(), groups.end(), [](const Group& g) { return g.runs.size() > 1; })) return traced;
+  const std::size_t per_group = std::max<std::size_t>(1, trace_budget / std::max<std::size_t>(groups.size(), 1));
+  for (const Group& g : groups)
+    for (std::size_t k : evenly_spread(g.runs.size(), per_group)) traced.push_back(std::size_t(g.runs[k] - runs.data()));
+  std::sort(traced.begin(), traced.end());
+  return traced;
+}
 
 void write_report(const ReportInput& input, const fs::path& html_file) {
   const std::vector<Group> groups = drawn_groups(input.runs);
@@ -340,8 +459,9 @@ void write_report(const ReportInput& input, const fs::path& html_file) {
     for (const Group& g : groups)
       for (const ReportRun* run : g.runs) t_last = std::max(t_last, last_row_time(run->log_csv).value_or(0));
     const TimeBins bins(0, t_last, display_bins), trace_grid(0, t_last, trace_bins);
-    const std::size_t traces = std::max<std::size_t>(1, trace_budget / std::max<std::size_t>(groups.size(), 1));
-    for (const Group& g : groups) data.push_back(band_data(g, signals, bins, trace_grid, traces));
+    std::set<const ReportRun*> traced;
+    for (std::size_t i : traced_runs(input.runs)) traced.insert(&input.runs[i]);
+    for (const Group& g : groups) data.push_back(band_data(g, signals, bins, trace_grid, traced));
   } else {
     for (const Group& g : groups) data.push_back(line_data(g, signals));
   }
@@ -360,7 +480,18 @@ void write_report(const ReportInput& input, const fs::path& html_file) {
   });
 
   const MetricsTable table = input.metrics.columns.empty() ? table_from_runs(input.runs) : input.metrics;
-  const std::string page = render_page(input, table, layout, data_json(layout, signals, data, band));
+  std::string chart_data = data_json(layout, signals, data, band);
+  if (input.runs.size() > 1) {
+    // The runs table for any comparison; the CDFs only where a variant has several runs.
+    const auto figures = headline_figures(input.runs);
+    json::Json more = {{"runs", runs_data(input.runs, figures, html_file)}};
+    if (band) more["cdfs"] = cdf_data(input.runs, figures);
+    const std::string text = json::script_safe(json::dump(more, json::Layout::compact));
+    // Into data_json's object: its closing '}' becomes ',' and the members of `more` follow.
+    chart_data.back() = ',';
+    chart_data.append(text, 1, std::string::npos);
+  }
+  const std::string page = render_page(input, table, layout, chart_data);
   write_text_file(html_file, page);
 }
 

@@ -6,9 +6,12 @@
 // is drawn as its lines; otherwise (Monte Carlo) each group is drawn as its median over all its
 // runs with the band from the 10th to the 90th percentile (report/decimate.hpp), and at most
 // about 50 runs over all groups, spread evenly over each group's seeds, as thin traces of their
-// own (the x-y view shows only those: a median of positions is a path nobody flew). Curves are
-// decimated for display (min/max preserving, about 2000 points per series; traces 250 bin
-// averages); metrics are never computed here.
+// own (the x-y view shows only those: a median of positions is a path nobody flew). Each group
+// draws its own reference where it differs from the groups' before it. Curves are decimated
+// for display (min/max preserving, about 2000 points per series; traces 250 bin averages);
+// metrics are never computed here. With several runs the page also has the runs table (every
+// run, its outcome and headline metrics, links to its folder and its own report) and, for
+// Monte Carlo, the CDFs of the headline metrics over each group's runs (report/cdf.hpp).
 #pragma once
 
 #include <array>
@@ -24,6 +27,8 @@
 
 namespace gnc::report {
 
+inline constexpr double no_value = std::numeric_limits<double>::quiet_NaN();
+
 struct ReportRun {
   std::string variant;            // group name; also the metrics column of a one-run report
   uint64_t seed = 0;
@@ -31,7 +36,15 @@ struct ReportRun {
   std::string metrics_json;       // the run's metrics.json text; may be empty
   std::string status = "completed";  // an id or label of run/outcome.hpp, or "unknown"
   std::string message;            // why the run ended early, if it did
+  std::filesystem::path folder{};  // the run's folder, linked from the runs table; empty: not linked
+  bool own_report = false;        // folder/report.html is the run's own report: linked too
+  double end_time_s = no_value;   // when the run ended (simulation time), for the runs table
 };
+
+// The runs a Monte Carlo report draws as thin traces (indices into `runs`, those with a log):
+// at most about 50 over all groups, spread evenly over each group's runs in their order, the
+// first and the last included. Deterministic; empty when no group has more than one run.
+std::vector<std::size_t> traced_runs(const std::vector<ReportRun>& runs);
 
 // Which value of a metric the table marks as best.
 enum class Better { lower, higher, none };
@@ -43,8 +56,6 @@ struct MetricColumn {
   std::string unit;  // e.g. "m"
   Better better = Better::lower;
 };
-
-inline constexpr double no_value = std::numeric_limits<double>::quiet_NaN();
 
 // One table cell: a single run's value (the rest left NaN), or a variant's statistics over its
 // seeds. NaN is shown as "-".

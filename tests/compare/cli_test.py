@@ -366,6 +366,13 @@ def check_honest_summary(folder):
                  f"runs.csv {done}/{len(reported)}")
         if reported and (not mission_row or f"{done}/{v['runs']}" not in mission_row.group(1)):
             fail(f"{folder}/report.html: no mission row with {v['name']}'s {done}/{v['runs']}")
+    # Each run's own report, linked from the runs table: here every run with a log has one (at
+    # most 50 traced runs and 50 failed ones get one; these compares are smaller).
+    for x in rows(folder):
+        run = os.path.join(folder, x["variant"], f"seed_{x['seed']}")
+        if os.path.exists(os.path.join(run, "log.csv")) and os.path.getsize(os.path.join(run, "log.csv")) > 0:
+            if not os.path.exists(os.path.join(run, "report.html")):
+                fail(f"{run}: no report.html of its own")
     return failed
 
 

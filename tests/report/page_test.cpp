@@ -1,9 +1,11 @@
+#include <algorithm>
 #include <cmath>
 #include <doctest/doctest.h>
 #include <fmt/format.h>
 #include <regex>
 
 #include "common/error.hpp"
+#include "report/cdf.hpp"
 #include "report/report.hpp"
 #include "test_files.hpp"
 
@@ -196,4 +198,73 @@ TEST_CASE("report: an output that cannot be written is one clear error") {
   CHECK_THROWS_WITH_AS(write_report({"r", "", "", {{"run", 1, dir / "log.csv", "", "completed", ""}}, {}},
                                     dir / "no_such_folder" / "report.html"),
                        doctest::Contains("cannot write '"), gnc::Error);
+}
+
+TEST_CASE("report: a CDF is the share of all runs at or below each value, failed runs never reached") {
+  // Five runs: three values, one NaN (no value), one infinite (never settled): tops out at 3/5.
+  const Cdf cdf = empirical_cdf({3, 1, 2, std::nan(""), INFINITY}, 5);
+  CHECK(cdf.x == std::vector<double>{1, 2, 3});
+  CHECK(cdf.p == std::vector<double>{0.2, 0.4, 0.6});
+  // Equal values are one step, at their highest rank.
+  CHECK(empirical_cdf({1, 1, 2}, 4).p == std::vector<double>{0.5, 0.75});
+  // 1000 values keep 400 steps at evenly spaced ranks, the largest value at its true share.
+  std::vector<double> many;
+  for (int i = 1; i <= 1000; ++i) many.push_back(i);
+  const Cdf kept = empirical_cdf(many, 2000, 400);
+  CHECK(kept.x.size() == 400);
+  CHECK(kept.x.front() == 3);  // rank ceil(1000 / 400) = 3
+  CHECK(kept.p.front() == 3.0 / 2000);
+  CHECK(kept.x.back() == 1000);
+  CHECK(kept.p.back() == 0.5);  // 1000 of 2000 runs
+  CHECK(empirical_cdf({}, 3).x.empty());
+}
+
+TEST_CASE("report: a compare's page holds every run for the runs table and each variant's CDFs") {
+  const auto dir = scratch("page_runs_table");
+  std::vector<ReportRun> runs;
+  for (const std::string variant : {"pid", "lqr"})
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      const auto folder = dir / variant / fmt::format("seed_{}", seed);
+      std::filesystem::create_directories(folder);
+      write_log(folder / "log.csv", 50, [&](const std::string& c, double t) { return hover(c, t, false, 0.01 * double(seed)); });
+      const bool crashed = variant == "lqr" && seed == 3;
+      const double error = (variant == "pid" ? 0.1 : 0.2) * double(seed);
+      const std::string metrics = fmt::format(
+          R"({{"status": "{}", "metrics": {{"position_rms_error": {{"value": {}, "unit": "m"}},
+          "mission_completed": {{"value": {}, "unit": ""}}, "mission_time": {{"value": {}, "unit": "s"}}}}}})",
+          crashed ? "crashed" : "completed", error, seed == 2 ? 0 : 1, seed == 2 ? "\"never\"" : "12.5");
+      runs.push_back({variant, seed, folder / "log.csv", metrics, crashed ? "crashed" : "completed",
+                      crashed ? "hit the ground" : "", folder, seed == 1, crashed ? 1.25 : 2.0});
+    }
+  write_report({"compare", "Hover", "", runs, {}}, dir / "report.html");
+  const std::string html = read_text(dir / "report.html");
+  // Every run: variant index, seed, outcome, end time, its folder from the report's, own report,
+  // message, mission completed, then the headline figures (mission_time, position_rms_error).
+  CHECK(contains(html, "\"runs\":{\"variants\":[\"pid\",\"lqr\"],\"metrics\":[{\"name\":\"mission_time\",\"unit\":\"s\"},"
+                       "{\"name\":\"position_rms_error\",\"unit\":\"m\"}]"));
+  CHECK(contains(html, "[0,1,\"completed\",2,\"pid/seed_1\",true,\"\",true,12.5,0.1]"));
+  CHECK(contains(html, "[0,2,\"completed\",2,\"pid/seed_2\",false,\"\",false,\"never\",0.2]"));
+  // Figures at 6 significant digits for display: 0.2 * 3 is 0.6000000000000001 in metrics.json.
+  CHECK(contains(html, "[1,3,\"crashed\",1.25,\"lqr/seed_3\",false,\"hit the ground\",true,12.5,0.6]"));
+  // The CDFs over all of a variant's runs, from the completed ones: lqr's crashed run never
+  // reaches its CDF (2 of 3); a mission never completed is no time (pid: 2 of 3).
+  CHECK(contains(html, "\"cdfs\":[{\"name\":\"mission_time\",\"unit\":\"s\",\"variants\":[{\"variant\":\"pid\","
+                       "\"runs\":3,\"x\":[12.5],\"p\":[0.6666666666666666]}"));
+  CHECK(contains(html, "{\"name\":\"position_rms_error\",\"unit\":\"m\",\"variants\":[{\"variant\":\"pid\",\"runs\":3,"
+                       "\"x\":[0.1,0.2,0.30000000000000004],\"p\":[0.3333333333333333,0.6666666666666666,1]},"
+                       "{\"variant\":\"lqr\",\"runs\":3,\"x\":[0.2,0.4],\"p\":[0.3333333333333333,0.6666666666666666]}]}"));
+}
+
+TEST_CASE("report: the runs drawn as traces are the same in the page and for their own reports") {
+  std::vector<ReportRun> runs;
+  const auto dir = scratch("page_traced");
+  write_log(dir / "log.csv", 5, [](const std::string& c, double t) { return hover(c, t, false, 0); });
+  for (uint64_t seed = 1; seed <= 100; ++seed) runs.push_back({seed % 2 ? "a" : "b", seed, dir / "log.csv", "", "completed", ""});
+  runs[4].log_csv.clear();  // no log: not drawn, never traced
+  const std::vector<std::size_t> traced = traced_runs(runs);
+  CHECK(traced.size() == 50);  // 25 per group
+  CHECK(traced.front() == 0);  // a's first run (seed 1)...
+  CHECK(std::find(traced.begin(), traced.end(), 99) != traced.end());  // ...and b's last (seed 100)
+  CHECK(std::find(traced.begin(), traced.end(), 4) == traced.end());
+  CHECK(traced_runs({runs[0], runs[1]}).empty());  // one run per group: no traces
 }
