@@ -24,8 +24,9 @@ report_error(usage_missing_run_dir 2 "gnclab report: missing RUN_DIR")
 add_test(NAME report.help COMMAND gnclab report --help)
 set_tests_properties(report.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab report \\[OPTIONS\\] RUN_DIR")
 
-# Needs the built-in plugins the demo and the filter compare fly with, and Chromium
-# (third_party/setup.sh). check_charts.py reads what page.js recorded of each drawn chart.
+# Needs the built-in plugins the demo and the compares fly with, Debian's chromium and
+# puppeteer-core (third_party/setup.sh). check_report.mjs reads what page.js recorded of each
+# drawn chart.
 add_test(NAME report.demo_opens_in_headless_chromium
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/browser_check.sh" $<TARGET_FILE:gnclab> "${out}/demo"
          WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")

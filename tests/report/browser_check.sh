@@ -1,69 +1,34 @@
 #!/usr/bin/env bash
 # browser_check.sh GNCLAB OUT_DIR
-# Flies the demo, writes its report, opens the report in headless Chromium and checks what a
-# person would see: every chart drawn (page.js marks <body data-charts-rendered="N">), a row
-# for every metric, nothing on the console (an uncaught error or console.error shows there),
-# the charts' axes and the x-y view (check_charts.py), and a screenshot, OUT_DIR/report.png,
-# to look at.
+# Flies the demo and three small compares, writes their reports and checks them in Debian's
+# headless chromium, driven by puppeteer-core (check_report.mjs says what it checks): every
+# chart drawn with data and no clipped tick label, nothing on the console, a row per metric,
+# the x-y view north up, east right, equal aspect, on a flight that turns right; the Monte
+# Carlo charts' per-seed traces and percentile bands, the CDFs, the runs table and its links;
+# long variant names; each variant's own reference. Screenshots to look at: OUT_DIR/report.png
+# (the demo) and OUT_DIR/compare.png (the filter compare).
 set -euo pipefail
 gnclab=$1 out=$2
-chromium=$(command -v chromium) || { echo "FAIL: chromium not found: run third_party/setup.sh"; exit 1; }
+fail() { echo "FAIL: $*"; exit 1; }
+[ -x /usr/bin/chromium ] || fail "chromium not found: run third_party/setup.sh"
+command -v node >/dev/null || fail "node not found: run third_party/setup.sh"
 rm -rf "$out" && mkdir -p "$out"
 "$gnclab" run scenarios/demo/hover_waypoints.toml -o "$out/run" >"$out/run.txt"
-"$gnclab" report "$out/run" -o "$out/report.html"
-
-# The flags known to work as root on a machine without network or D-Bus, and a new profile
-# for every start.
-browser() {  # browser URL CHROMIUM_ARGS...
-  local url=$1
-  shift
-  timeout 300 "$chromium" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
-    --disable-background-networking --disable-component-update --disable-sync \
-    --user-data-dir="$(mktemp -d "$out/profile.XXXX")" --enable-logging=stderr --v=0 \
-    "$@" "$url"
-}
-browser "file://$out/report.html" --dump-dom >"$out/dom.html" 2>"$out/console.log"
-browser "file://$out/report.html" --hide-scrollbars --window-size=1400,2400 --screenshot="$out/report.png" >/dev/null 2>"$out/screenshot.log"
-
-fail() { echo "FAIL: $*"; exit 1; }
-charts=$(grep -c '<div class="chart' "$out/report.html")
-[ "$charts" -ge 20 ] || fail "only $charts chart elements in the report"
-grep -q "data-charts-rendered=\"$charts\"" "$out/dom.html" ||
-  fail "page.js did not draw all $charts charts: $(grep -o '<body[^>]*>' "$out/dom.html")"
-for id in position_x position_y position_height trajectory_xy velocity_vx velocity_vy velocity_climb \
-          attitude_roll attitude_pitch attitude_yaw rate_p rate_q rate_r control_thrust \
-          control_tau_psi motor_1 motor_4 debug_guidance_waypoint_index; do
-  grep -qE "id=\"chart-$id\"[^>]*><div class=\"uplot" "$out/dom.html" || fail "chart $id not drawn"
-done
-if grep -E ':CONSOLE|Uncaught' "$out/console.log"; then fail "the page wrote to the console (above)"; fi
-metrics=$(python3 -c 'import json, sys; print(" ".join(json.load(open(sys.argv[1]))["metrics"]))' "$out/run/metrics.json")
-[ -n "$metrics" ] || fail "no metrics in $out/run/metrics.json"
-for m in $metrics; do
-  grep -q "<tr data-metric=\"$m\">" "$out/dom.html" || fail "no table row for metric $m"
-done
-head -c 8 "$out/report.png" | grep -q PNG || fail "no screenshot: $(tail -3 "$out/screenshot.log")"
-# What the canvas shows, from the data-* attributes page.js records: no tick label wider than
-# its axis leaves room for, data on every chart, and the x-y view seen from above with z down:
-# north up, east right, a metre as long across as up, and the demo's square (north, then east)
-# drawn turning right where the log says the vehicle was.
-python3 "$(dirname "$0")/check_charts.py" "$out/dom.html" "$out/run/log.csv" || fail "the charts are drawn wrong (above)"
-
-# A Monte Carlo compare with a diverging variant: the same axis checks, and every time chart
-# holds the per-seed traces and the percentile bands.
+"$gnclab" report "$out/run" -o "$out/report.html" >/dev/null
+# A compare over seeds with a diverging variant (exit 3: some runs did not complete).
 "$gnclab" compare scenarios/compare/attitude_filter_gains.toml --seeds 3 -o "$out/compare" >"$out/compare.txt" 2>&1 ||
   [ $? -eq 3 ] || fail "the compare failed: $(tail -3 "$out/compare.txt")"
-browser "file://$out/compare/report.html" --dump-dom >"$out/compare_dom.html" 2>"$out/compare_console.log"
-python3 "$(dirname "$0")/check_charts.py" "$out/compare_dom.html" --monte-carlo || fail "the compare's charts are drawn wrong (above)"
-if grep -E ':CONSOLE|Uncaught' "$out/compare_console.log"; then fail "the compare's page wrote to the console (above)"; fi
-# Long variant names: V1, V2 on the charts and the full names once, in the legend table.
 "$gnclab" compare tests/report/scenarios/long_names.toml -o "$out/long" >"$out/long.txt" 2>&1 ||
   fail "the long-names compare failed: $(tail -3 "$out/long.txt")"
-browser "file://$out/long/report.html" --dump-dom >"$out/long_dom.html" 2>/dev/null
-grep -q '<table class="legend" id="variant-legend">' "$out/long_dom.html" || fail "no variant legend table for long names"
-for name in cascaded_pid_with_the_thesis_gains_and_a_long_descriptive_name inner_loop_pid_with_the_thesis_gains_and_a_long_descriptive_name; do
-  [ "$(grep -o "<td>$name</td>" "$out/long_dom.html" | wc -l)" -eq 1 ] || fail "the legend table does not name $name once"
-done
-grep -q 'u-label">V2 truth<' "$out/long_dom.html" ||
-  fail "the charts' legends do not use the short labels"
+"$gnclab" compare tests/report/scenarios/own_references.toml -o "$out/references" >"$out/references.txt" 2>&1 ||
+  fail "the references compare failed: $(tail -3 "$out/references.txt")"
 
-echo "ok: $charts charts drawn, $(wc -w <<<"$metrics") metric rows, no console output, axes and x-y view as drawn; the compare's Monte Carlo charts too; screenshot $out/report.png"
+# Chromium may start slowly on a loaded machine: check_report.mjs allows it 5 minutes.
+node "$(dirname "$0")/check_report.mjs" \
+  run "$out/report.html" "$out/run/log.csv" "$out/run/metrics.json" --screenshot "$out/report.png" \
+  monte-carlo "$out/compare/report.html" "$out/compare/runs.csv" --screenshot "$out/compare.png" \
+  long-names "$out/long/report.html" cascaded_pid_with_the_thesis_gains_and_a_long_descriptive_name \
+    inner_loop_pid_with_the_thesis_gains_and_a_long_descriptive_name \
+  references "$out/references/report.html" || fail "the reports are drawn wrong (above)"
+head -c 8 "$out/report.png" | grep -q PNG || fail "no screenshot $out/report.png"
+echo "ok: the demo's report, a Monte Carlo compare's, long names and own references as drawn; screenshots $out/report.png, $out/compare.png"

@@ -1,0 +1,260 @@
+// check_report.mjs: opens gnclab reports in Debian's headless chromium through puppeteer-core
+// (third_party/browser, from the npm registry; it downloads no browser) and checks what a
+// person would see. Every page: each chart drawn with data (page.js marks <body
+// data-charts-rendered="N">), no tick label wider than its axis leaves room for, no chart
+// squeezed below its quantity's minimum span, nothing on the console. Then, per kind of page:
+//
+//   node check_report.mjs run REPORT.html LOG.csv METRICS.json   one run: a row per metric; the
+//       x-y view north up, east right, equal aspect, its time marks where the log puts the
+//       vehicle, and the demo's right turn (north, then east) drawn up, then right
+//   node check_report.mjs monte-carlo REPORT.html RUNS.csv        a compare over seeds: per-seed
+//       traces and percentile bands on the time charts, a CDF per headline metric with a curve
+//       per variant that tops out at the variant's completed share, the runs table (every run
+//       of runs.csv, filtered by outcome) whose links open files that exist, and one run's own
+//       report that draws too
+//   node check_report.mjs long-names REPORT.html NAME...          V1, V2 on the charts, each full
+//       name once in the legend table
+//   node check_report.mjs references REPORT.html                  each variant's own reference
+//       where it differs (x), one shared where not (y)
+//
+// Several checks may follow one another on one command line (one browser start); with
+// --screenshot FILE.png after a REPORT.html, that page is also saved as a picture to look at.
+import fs from "node:fs";
+import path from "node:path";
+import {createRequire} from "node:module";
+import {fileURLToPath, pathToFileURL} from "node:url";
+
+// puppeteer-core as third_party/browser installs it (npm ci from its lock file), found by Node's
+// own resolution from that folder.
+const here = path.dirname(fileURLToPath(import.meta.url));
+const browserFolder = path.join(here, "../../third_party/browser");
+let driver;
+try {
+  driver = createRequire(path.join(browserFolder, "package.json")).resolve("puppeteer-core");
+} catch {
+  console.log(`FAIL: puppeteer-core is not installed in ${path.resolve(browserFolder)}: run third_party/setup.sh`);
+  process.exit(1);
+}
+const {default: puppeteer} = await import(pathToFileURL(driver).href);
+
+const problems = [];
+const problem = (page, text) => problems.push(`${path.basename(path.dirname(page))}/${path.basename(page)}: ${text}`);
+
+// A CSV file as objects (the fields gnclab writes: no newlines inside quotes).
+function readCsv(file) {
+  const split = line => {
+    const out = [];
+    let field = "", quoted = false;
+    for (let i = 0; i < line.length; i++) {
+      const c = line[i];
+      if (quoted) {
+        if (c === '"' && line[i + 1] === '"') { field += '"'; i++; } else if (c === '"') quoted = false; else field += c;
+      } else if (c === '"') quoted = true;
+      else if (c === ",") { out.push(field); field = ""; } else field += c;
+    }
+    out.push(field);
+    return out;
+  };
+  const [head, ...rows] = fs.readFileSync(file, "utf8").split("\n").filter(l => l);
+  const names = split(head);
+  return rows.map(r => Object.fromEntries(split(r).map((v, i) => [names[i], v])));
+}
+
+const browser = await puppeteer.launch({
+  executablePath: "/usr/bin/chromium",
+  headless: true,
+  // The flags known to work as root on a machine without network or D-Bus.
+  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync"],
+  timeout: 300000,
+  protocolTimeout: 300000,
+});
+
+// Opens a report and waits until page.js has drawn every chart (or failed).
+async function open(file) {
+  const page = await browser.newPage();
+  await page.setViewport({width: 1400, height: 1000});
+  const messages = [];
+  page.on("console", m => { if (m.type() === "error" || m.type() === "warn") messages.push(m.text()); });
+  page.on("pageerror", e => messages.push(String(e)));
+  await page.goto(pathToFileURL(path.resolve(file)).href, {waitUntil: "load", timeout: 300000});
+  await page.waitForFunction(() => document.body.dataset.chartsRendered || document.body.dataset.error, {timeout: 120000});
+  const state = await page.evaluate(() => ({
+    rendered: +document.body.dataset.chartsRendered, error: document.body.dataset.error,
+    charts: document.querySelectorAll("div.chart").length,
+  }));
+  if (state.error) problem(file, `page.js failed: ${state.error}`);
+  if (state.rendered !== state.charts) problem(file, `${state.rendered} of ${state.charts} charts drawn`);
+  for (const m of messages) problem(file, `console: ${m}`);
+  await checkCharts(page, file);
+  return page;
+}
+
+// What page.js recorded on each chart element (uPlot draws on a canvas, the DOM has no labels).
+const charts = page => page.evaluate(() => Object.fromEntries(
+  [...document.querySelectorAll("div.chart")].map(el => [el.id.slice(6), {...el.dataset}])));
+
+async function checkCharts(page, file) {
+  const all = await charts(page);
+  if (!Object.keys(all).length) problem(file, "no charts");
+  for (const [name, c] of Object.entries(all)) {
+    if (!(+c.points > 0)) problem(file, `${name}: no data drawn`);
+    for (const axis of ["axis0", "axis1"]) {
+      if (!(`${axis}Size` in c)) { problem(file, `${name}: ${axis} not recorded`); continue; }
+      // Half a pixel of anti-aliasing is not clipping.
+      const vertical = c[`${axis}Grows`] === "up" || c[`${axis}Grows`] === "down";
+      if (vertical && +c[`${axis}LabelWidth`] > +c[`${axis}LabelRoom`] + 0.5)
+        problem(file, `${name}: ${axis}'s widest tick label is ${c[`${axis}LabelWidth`]} px, its room ${c[`${axis}LabelRoom`]} px: clipped`);
+    }
+    // A flat or zero series still spans its quantity's minimum (no 1e-12 noise blown up).
+    if (c.minimumSpan && c.axis1Min !== undefined && +c.axis1Max - +c.axis1Min < +c.minimumSpan * (1 - 1e-9))
+      problem(file, `${name}: its y axis spans ${+c.axis1Max - +c.axis1Min}, less than the minimum ${c.minimumSpan}`);
+  }
+  return all;
+}
+
+// The x-y view seen from above with z down: north up, east right, a metre as long across as up.
+function checkXy(file, xy) {
+  if (!xy) return problem(file, "no x-y chart");
+  if (xy.horizontal !== "east" || xy.vertical !== "north" || xy.axis0Grows !== "right" || xy.axis1Grows !== "up")
+    problem(file, `x-y view: horizontal ${xy.horizontal} growing ${xy.axis0Grows}, vertical ${xy.vertical} growing ${xy.axis1Grows}`);
+  const east = (xy.axis0Max - xy.axis0Min) / xy.plotWidth, north = (xy.axis1Max - xy.axis1Min) / xy.plotHeight;
+  if (Math.abs(east / north - 1) > 0.01)  // 1 %: a few pixels over the plot
+    problem(file, `x-y view: ${east.toFixed(5)} m/px east, ${north.toFixed(5)} m/px north: not equal aspect`);
+  return {east, north};
+}
+
+async function checkRun(file, log, metricsFile) {
+  const page = await open(file);
+  const rows = await page.evaluate(() => [...document.querySelectorAll("tr[data-metric]")].map(r => r.dataset.metric));
+  for (const m of Object.keys(JSON.parse(fs.readFileSync(metricsFile, "utf8")).metrics))
+    if (!rows.includes(m)) problem(file, `no table row for metric ${m}`);
+  const all = await charts(page);
+  if (Object.keys(all).length < 20) problem(file, `only ${Object.keys(all).length} charts`);
+  for (const id of ["position_x", "position_height", "trajectory_xy", "velocity_climb", "attitude_yaw", "rate_r",
+                    "control_thrust", "control_tau_psi", "motor_1", "motor_4", "debug_guidance_waypoint_index"])
+    if (!all[id]) problem(file, `chart ${id} not drawn`);
+  const xy = all.trajectory_xy, scale = checkXy(file, xy);
+  if (!scale) return page;
+  // Each time mark where the log's truth was at that time, mapped by the drawn scales.
+  const truth = readCsv(log).map(r => [+r.t_s, +r.x_m, +r.y_m]);
+  const marks = JSON.parse(xy.timeMarks || "[]");
+  if (marks.length < 4) problem(file, `x-y view: only ${marks.length} time marks`);
+  const drawn = marks.map(([t, px, py]) => {
+    const [, north, east] = truth.reduce((a, b) => Math.abs(b[0] - t) < Math.abs(a[0] - t) ? b : a);
+    const ex = (east - xy.axis0Min) / scale.east, ey = (xy.axis1Max - north) / scale.north;
+    // Marks sit on the decimated truth (up to one display bin away): 3 px.
+    if (Math.abs(ex - px) > 3 || Math.abs(ey - py) > 3)
+      problem(file, `x-y view: the ${t} s mark is at (${px}, ${py}) px, the log puts it at (${ex.toFixed(1)}, ${ey.toFixed(1)})`);
+    return {north, east, px, py};
+  });
+  // The demo flies north to (1, 0), then east to (1, 1): up the page, then to the right.
+  if (drawn.length) {
+    const nearest = (n, e) => drawn.reduce((a, b) => Math.hypot(b.north - n, b.east - e) < Math.hypot(a.north - n, a.east - e) ? b : a);
+    const start = drawn[0], corner = nearest(1, 0), end = nearest(1, 1);
+    if (!(corner.py < start.py - 50 && end.px > corner.px + 50))
+      problem(file, `x-y view: the flight north then east is not drawn up then right: ${JSON.stringify([start, corner, end])}`);
+  }
+  return page;
+}
+
+async function checkMonteCarlo(file, runsCsv) {
+  const page = await open(file);
+  const all = await charts(page);
+  for (const name of ["position_x", "position_height", "attitude_roll"])
+    if (!(+all[name]?.traces > 0) || !(+all[name]?.bands > 0))
+      problem(file, `${name}: ${all[name]?.traces} per-seed traces, ${all[name]?.bands} percentile bands`);
+  checkXy(file, all.trajectory_xy);
+  const runs = readCsv(runsCsv), variants = [...new Set(runs.map(r => r.variant))];
+  // CDFs: every variant, over all its runs; each curve tops out at the share of its runs that
+  // completed with a value (runs.csv's column: the metric's name and unit), a variant with none
+  // has no curve and is named under the chart.
+  const report = await page.evaluate(() => JSON.parse(document.getElementById("report-data").textContent));
+  const cdfs = Object.keys(all).filter(n => n.startsWith("cdf_"));
+  if (!cdfs.includes("cdf_position_rms_error")) problem(file, `no CDF of position_rms_error among ${cdfs}`);
+  for (const cdf of report.cdfs || []) {
+    const column = `${cdf.name}${cdf.unit ? `_${cdf.unit.replace(/ /g, "_")}` : ""}`;
+    if (JSON.stringify(cdf.variants.map(v => v.variant)) !== JSON.stringify(variants))
+      problem(file, `CDF of ${cdf.name}: variants ${cdf.variants.map(v => v.variant)}, runs.csv ${variants}`);
+    for (const v of cdf.variants) {
+      const mine = runs.filter(r => r.variant === v.variant);
+      const completed = mine.filter(r => r.outcome === "completed" && r[column] !== "never" && r[column] !== "").length;
+      const top = v.p.length ? v.p[v.p.length - 1] : 0;
+      if (v.runs !== mine.length || Math.abs(top - completed / mine.length) > 1e-12)
+        problem(file, `CDF of ${cdf.name}, ${v.variant}: over ${v.runs} runs up to ${top}; runs.csv: ${completed} of ${mine.length}`);
+    }
+    const chart = all[`cdf_${cdf.name}`], withValues = cdf.variants.filter(v => v.x.length).length;
+    if (+chart?.curves !== withValues || +chart?.empty !== cdf.variants.length - withValues)
+      problem(file, `CDF ${cdf.name}: ${chart?.curves} curves drawn and ${chart?.empty} named empty, of ${cdf.variants.length} variants`);
+  }
+  // The filter compare's diverging variant: none of its runs completed, so it has no curve.
+  if (file.includes("compare") && !Object.values(all).some(c => +c.empty > 0))
+    problem(file, "no CDF names a variant without a completed run");
+  // The runs table: every run, and the outcome filter shows exactly the runs that ended so.
+  const table = await page.evaluate(() => ({rows: +document.getElementById("runs")?.dataset.rows,
+                                             shown: +document.getElementById("runs")?.dataset.shown}));
+  if (table.rows !== runs.length || table.shown !== Math.min(100, runs.length))
+    problem(file, `runs table: ${table.rows} rows, ${table.shown} shown; runs.csv has ${runs.length}`);
+  for (const outcome of new Set(runs.map(r => r.outcome))) {
+    await page.select("#runs select.outcome", outcome);
+    const shown = await page.$$eval("#runs tbody tr", rows => rows.map(r => r.children[2].textContent));
+    const expected = runs.filter(r => r.outcome === outcome).length;
+    if (shown.length !== Math.min(100, expected) || shown.some(o => o !== outcome.replace("_", " ")))
+      problem(file, `runs table filtered to ${outcome}: ${shown.length} rows (${[...new Set(shown)]}), runs.csv ${expected}`);
+  }
+  await page.select("#runs select.outcome", "");
+  // Every link opens a file that is there; the runs drawn as traces link their own report.
+  const links = await page.$$eval("#runs tbody a", as => as.map(a => a.href));
+  const own = links.filter(l => l.endsWith("/report.html"));
+  if (!own.length) problem(file, "runs table: no run links its own report");
+  for (const link of links)
+    if (!fs.existsSync(fileURLToPath(link))) problem(file, `runs table links ${link}, which does not exist`);
+  if (own.length) await (await open(fileURLToPath(own[0]))).close();
+  return page;
+}
+
+async function checkLongNames(file, names) {
+  const page = await open(file);
+  const legend = await page.$$eval("#variant-legend tbody td", tds => tds.map(td => td.textContent));
+  for (const name of names)
+    if (legend.filter(t => t === name).length !== 1) problem(file, `the legend table does not name ${name} once`);
+  const labels = await page.$$eval(".u-label", ls => ls.map(l => l.textContent));
+  if (!labels.includes("V2 truth")) problem(file, "the charts' legends do not use the short labels");
+  return page;
+}
+
+async function checkReferences(file) {
+  const page = await open(file);
+  const all = await charts(page);
+  if (all.position_x?.references !== "2") problem(file, `position_x: ${all.position_x?.references} references, expected each variant's own (2)`);
+  if (all.position_y?.references !== "1") problem(file, `position_y: ${all.position_y?.references} references, expected one shared`);
+  return page;
+}
+
+const argv = process.argv.slice(2);
+const checks = {run: [checkRun, 3], "monte-carlo": [checkMonteCarlo, 2], "long-names": [checkLongNames, -1], references: [checkReferences, 1]};
+try {
+  let done = 0;
+  while (argv.length) {
+    const [check, count] = checks[argv.shift()] || [];
+    if (!check) throw new Error(`unknown check; usage: see the head of ${path.basename(fileURLToPath(import.meta.url))}`);
+    let args;
+    if (count < 0) {  // to the next check's name
+      const next = argv.findIndex((a, i) => i > 0 && (a in checks || a === "--screenshot"));
+      args = argv.splice(0, next < 0 ? argv.length : next);
+    } else args = argv.splice(0, count);
+    const page = check === checkLongNames ? await check(args[0], args.slice(1)) : await check(...args);
+    if (argv[0] === "--screenshot") {
+      argv.shift();
+      await page.setViewport({width: 1400, height: 2400});
+      await page.screenshot({path: argv.shift()});
+    }
+    await page.close();
+    done++;
+  }
+  for (const p of problems) console.log(p);
+  console.log(`${done} reports checked, ${problems.length} problems`);
+} finally {
+  await browser.close();
+}
+process.exit(problems.length ? 1 : 0);
