@@ -370,7 +370,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
   }
 
   // Every run with its outcome and headline metrics, a page at a time (10^5 runs stay usable),
-  // filtered by variant and outcome and sorted by any column; each links to its folder's files
+  // filtered by variant, outcome and mission and sorted by any column; each links to its folder's files
   // and, where the compare wrote one, to the run's own report.
   function runsTable() {
     const runs = report.runs;
@@ -381,7 +381,9 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     section.id = "runs";
     section.dataset.rows = String(runs.rows.length);
     section.innerHTML = "<h2>Runs</h2><p class=\"controls\"><label>variant <select class=\"variant\"></select></label> " +
-      "<label>outcome <select class=\"outcome\"></select></label> <button class=\"previous\">&lt;</button> " +
+      "<label>outcome <select class=\"outcome\"></select></label> " +
+      (mission ? "<label>mission <select class=\"mission\"></select></label> " : "") +
+      "<button class=\"previous\">&lt;</button> " +
       "<span class=\"shown\"></span> <button class=\"next\">&gt;</button> <span class=\"hint\">click a heading to sort</span></p>" +
       "<table class=\"runs\"><thead><tr></tr></thead><tbody></tbody></table>";
     const metrics = document.getElementById("metrics");
@@ -392,6 +394,8 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     runs.variants.forEach((name, v) => option(variantSelect, String(v), name));
     option(outcomeSelect, "", "all");
     for (const o of [...new Set(runs.rows.map(r => r[2]))]) option(outcomeSelect, o, o.replace("_", " "));
+    const missionSelect = section.querySelector(".mission");
+    if (missionSelect) [["", "all"], ["true", "completed"], ["false", "not completed"]].forEach(([v, t]) => option(missionSelect, v, t));
     // Columns: [heading, value of a row for sorting, cell text].
     const shown = v => v === null ? "-" : v === "never" ? "never" : number(v);
     const columns = [["variant", r => r[0], r => runs.variants[r[0]]], ["seed", r => r[1], r => String(r[1])],
@@ -412,8 +416,9 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     head.appendChild(document.createElement("th")).textContent = "files";
     const body = section.querySelector("tbody");
     function draw() {
-      const v = variantSelect.value, o = outcomeSelect.value;
-      let rows = runs.rows.filter(r => (v === "" || r[0] === +v) && (o === "" || r[2] === o));
+      const v = variantSelect.value, o = outcomeSelect.value, m = missionSelect ? missionSelect.value : "";
+      let rows = runs.rows.filter(r => (v === "" || r[0] === +v) && (o === "" || r[2] === o) &&
+                                       (m === "" || String(r[7]) === m));
       if (sortBy >= 0) {
         const key = columns[sortBy][1];
         rows = rows.map(r => [key(r), r]).sort((a, b) => (a[0] < b[0] ? -1 : a[0] > b[0] ? 1 : 0) * (descending ? -1 : 1)).map(x => x[1]);
@@ -445,6 +450,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     section.querySelector(".next").addEventListener("click", () => { start += pageSize; draw(); });
     variantSelect.addEventListener("change", () => { start = 0; draw(); });
     outcomeSelect.addEventListener("change", () => { start = 0; draw(); });
+    if (missionSelect) missionSelect.addEventListener("change", () => { start = 0; draw(); });
     draw();
   }
 

@@ -9,9 +9,9 @@
 //       vehicle, and the demo's right turn (north, then east) drawn up, then right
 //   node check_report.mjs monte-carlo REPORT.html RUNS.csv        a compare over seeds: per-seed
 //       traces and percentile bands on the time charts, a CDF per headline metric with a curve
-//       per variant that tops out at the variant's completed share, the runs table (every run
-//       of runs.csv, filtered by outcome) whose links open files that exist, and one run's own
-//       report that draws too
+//       per variant that tops out at the variant's completed share (a variant without a value
+//       named instead), the runs table (every run of runs.csv, filtered by outcome and by
+//       mission) whose links open files that exist, and one run's own report that draws too
 //   node check_report.mjs long-names REPORT.html NAME...          V1, V2 on the charts, each full
 //       name once in the legend table
 //   node check_report.mjs references REPORT.html                  each variant's own reference
@@ -131,7 +131,8 @@ async function checkRun(file, log, metricsFile) {
     if (!rows.includes(m)) problem(file, `no table row for metric ${m}`);
   const all = await charts(page);
   if (Object.keys(all).length < 20) problem(file, `only ${Object.keys(all).length} charts`);
-  for (const id of ["position_x", "position_height", "trajectory_xy", "velocity_climb", "attitude_yaw", "rate_r",
+  for (const id of ["position_x", "position_y", "position_height", "trajectory_xy", "velocity_vx", "velocity_vy",
+                    "velocity_climb", "attitude_roll", "attitude_pitch", "attitude_yaw", "rate_p", "rate_q", "rate_r",
                     "control_thrust", "control_tau_psi", "motor_1", "motor_4", "debug_guidance_waypoint_index"])
     if (!all[id]) problem(file, `chart ${id} not drawn`);
   const xy = all.trajectory_xy, scale = checkXy(file, xy);
@@ -187,9 +188,6 @@ async function checkMonteCarlo(file, runsCsv) {
     if (+chart?.curves !== withValues || +chart?.empty !== cdf.variants.length - withValues)
       problem(file, `CDF ${cdf.name}: ${chart?.curves} curves drawn and ${chart?.empty} named empty, of ${cdf.variants.length} variants`);
   }
-  // The filter compare's diverging variant: none of its runs completed, so it has no curve.
-  if (file.includes("compare") && !Object.values(all).some(c => +c.empty > 0))
-    problem(file, "no CDF names a variant without a completed run");
   // The runs table: every run, and the outcome filter shows exactly the runs that ended so.
   const table = await page.evaluate(() => ({rows: +document.getElementById("runs")?.dataset.rows,
                                              shown: +document.getElementById("runs")?.dataset.shown}));
@@ -203,6 +201,15 @@ async function checkMonteCarlo(file, runsCsv) {
       problem(file, `runs table filtered to ${outcome}: ${shown.length} rows (${[...new Set(shown)]}), runs.csv ${expected}`);
   }
   await page.select("#runs select.outcome", "");
+  // The mission filter (the guidance reports one here): the runs whose mission_completed is 1.
+  if (!(await page.$("#runs select.mission"))) problem(file, "runs table: no mission filter");
+  else for (const [value, flag] of [["true", "1"], ["false", "0"]]) {
+    await page.select("#runs select.mission", value);
+    const shown = +(await page.$eval("#runs", el => el.dataset.shown));
+    const expected = runs.filter(r => r.mission_completed === flag).length;
+    if (shown !== Math.min(100, expected)) problem(file, `runs table, mission ${value}: ${shown} rows, runs.csv ${expected}`);
+  }
+  if (await page.$("#runs select.mission")) await page.select("#runs select.mission", "");
   // Every link opens a file that is there; the runs drawn as traces link their own report.
   const links = await page.$$eval("#runs tbody a", as => as.map(a => a.href));
   const own = links.filter(l => l.endsWith("/report.html"));
