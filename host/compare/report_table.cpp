@@ -1,5 +1,6 @@
 #include "compare/report_table.hpp"
 
+#include <filesystem>
 #include <fmt/format.h>
 #include <set>
 
@@ -39,9 +40,14 @@ report::MetricsTable report_table(const Summary& summary) {
 void write_run_reports(const Plan& plan, const std::vector<RunOutcome>& runs, report::ReportInput& input) {
   const std::vector<std::size_t> traced = report::traced_runs(input.runs);
   std::set<std::size_t> chosen(traced.begin(), traced.end());
+  // A run whose process died before it wrote a row has nothing to draw.
+  const auto has_log = [&](std::size_t i) {
+    std::error_code error;
+    return !input.runs[i].log_csv.empty() && std::filesystem::file_size(input.runs[i].log_csv, error) > 0 && !error;
+  };
   std::size_t failed = 0;
   for (std::size_t i = 0; i < runs.size() && failed < failed_run_reports; ++i)
-    if (runs[i].outcome != Outcome::completed && !input.runs[i].log_csv.empty()) {
+    if (runs[i].outcome != Outcome::completed && has_log(i)) {
       chosen.insert(i);
       ++failed;
     }

@@ -15,7 +15,7 @@ target_compile_definitions(test_compare PRIVATE
 foreach(case identical_seeds_give_identical_metrics metrics_independent_of_jobs_and_other_variants
     file_variants_and_seed_list isolates_segfault_hang_and_nan interrupted_compare_summarises_what_flew
     shipped_scenarios_run run_flies_one_compare_run_alone no_log_writes_metrics_only
-    resume_flies_only_what_is_missing)
+    resume_flies_only_what_is_missing own_reports_for_traced_and_first_failed_runs)
   add_test(NAME compare.${case} COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py" ${case}
            WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
   set_tests_properties(compare.${case} PROPERTIES ENVIRONMENT

@@ -304,6 +304,48 @@ def run_flies_one_compare_run_alone():
         fail(f"gnclab check on a scenario with variants: exit {r.returncode}\n{r.stdout}\n{r.stderr}")
 
 
+def report_data(html_file):
+    """The data page.js draws, embedded in a report."""
+    with open(html_file) as f:
+        found = re.search(r'<script type="application/json" id="report-data">(.*?)</script>', f.read(), re.S)
+    if not found:
+        fail(f"{html_file}: no embedded report data")
+    return json.loads(found.group(1))
+
+
+def own_reports_for_traced_and_first_failed_runs():
+    """120 runs, the 60 of 'nan' failing: own reports for the traced runs (25 per variant, the
+    first and last seed included) and the first 50 failed runs, no others; the runs table flags
+    exactly those, and each is that run's report."""
+    folder = f"{OUT}/run"
+    compare(f"{SCENARIOS}/own_reports.toml", "-o", folder, expect=3)
+    runs = rows(folder)
+    failed = [(x["variant"], int(x["seed"])) for x in runs if x["outcome"] != "completed"]
+    if failed != [("nan", seed) for seed in range(1, 61)]:
+        fail(f"expected nan's 60 runs to fail, and only those: {failed}")
+    written = {(x["variant"], int(x["seed"])) for x in runs
+               if os.path.exists(os.path.join(folder, x["variant"], f"seed_{x['seed']}", "report.html"))}
+    good = sorted(seed for variant, seed in written if variant == "good")
+    nan = sorted(seed for variant, seed in written if variant == "nan")
+    # 50 traces over 2 variants: 25 each, spread over the seeds.
+    if len(good) != 25 or good[0] != 1 or good[-1] != 60:
+        fail(f"good: own reports for seeds {good}, expected 25 traced from 1 to 60")
+    # The first 50 failed runs, then nan's traced ones among seeds 51-60 (60 among them).
+    if nan[:50] != list(range(1, 51)) or 60 not in nan or len(nan) > 50 + 10:
+        fail(f"nan: own reports for seeds {nan}, expected 1-50 and its traced seeds above 50")
+    if len(written) > 100:
+        fail(f"{len(written)} own reports, more than the 100 at most")
+    data = report_data(f"{folder}/report.html")["runs"]
+    flagged = {(data["variants"][r[0]], r[1]) for r in data["rows"] if r[5]}
+    if flagged != written:
+        fail(f"the runs table links the own reports of {sorted(flagged ^ written)} wrongly")
+    for variant, seed in [("good", good[1]), ("nan", 7)]:
+        with open(os.path.join(folder, variant, f"seed_{seed}", "report.html")) as f:
+            if f"<title>gnclab report: {variant} seed {seed}</title>" not in f.read():
+                fail(f"{variant}/seed_{seed}/report.html is not that run's report")
+    print(f"own reports: good seeds {good}, nan seeds {nan}")
+
+
 def check_honest_summary(folder):
     """The summary's counts are the runs' own outcomes (runs.csv), every statistic says over how
     many runs it is taken, and no variant with a run that did not complete is marked best, in
