@@ -397,13 +397,15 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     const missionSelect = section.querySelector(".mission");
     if (missionSelect) [["", "all"], ["true", "completed"], ["false", "not completed"]].forEach(([v, t]) => option(missionSelect, v, t));
     // Columns: [heading, value of a row for sorting, cell text].
-    const shown = v => v === null ? "-" : v === "never" ? "never" : number(v);
+    // A cell: a number, null (no value), "never", or "Infinity" / "-Infinity" (JSON has none).
+    const shown = v => v === null ? "-" : typeof v === "number" ? number(v) : v.replace("Infinity", "inf");
+    const sortKey = v => typeof v === "number" ? v : v === "-Infinity" ? -Infinity : Infinity;
     const columns = [["variant", r => r[0], r => runs.variants[r[0]]], ["seed", r => r[1], r => String(r[1])],
                      ["outcome", r => r[2], r => r[2].replace("_", " ")],
-                     ["ended [s]", r => r[3], r => shown(r[3])]];
+                     ["ended [s]", r => sortKey(r[3]), r => shown(r[3])]];
     if (mission) columns.push(["mission", r => r[7] === null ? -1 : +r[7], r => r[7] === null ? "-" : r[7] ? "completed" : "not completed"]);
     runs.metrics.forEach((m, i) => columns.push([`${m.name}${m.unit ? ` [${m.unit}]` : ""}`,
-      r => typeof r[fixed + i] === "number" ? r[fixed + i] : Infinity, r => shown(r[fixed + i])]));
+      r => sortKey(r[fixed + i]), r => shown(r[fixed + i])]));
     columns.push(["message", r => r[6], r => r[6]]);
     const head = section.querySelector("thead tr");
     let sortBy = -1, descending = false, start = 0;

@@ -42,6 +42,7 @@ RunMetrics parse_metrics_json(std::string_view text) {
   m.status = text_of("status");
   m.message = text_of("message");
   if (const auto seed = doc.find("seed"); seed != doc.end() && seed->is_number_unsigned()) m.seed = seed->get<uint64_t>();
+  if (const auto end = doc.find("end_time_s"); end != doc.end()) m.end_time_s = json::to_number(*end).value_or(no_value);
   if (const auto metrics = doc.find("metrics"); metrics != doc.end()) {
     const std::optional<std::vector<run::Figure>> figures = run::figures_from_json(*metrics);
     if (!figures) throw Error("\"metrics\": expected {name: {\"value\": number or \"never\", \"unit\": text}, ...}");
@@ -352,12 +353,14 @@ std::string relative_link(const fs::path& target, const fs::path& html_file) {
 // A figure for display and sorting in the runs table: 6 significant digits (the table shows 4;
 // runs.csv and metrics.json keep every digit) keep a row near 100 bytes.
 json::Json display_number(double value) {
+  if (std::isnan(value)) return nullptr;
   return std::isfinite(value) ? json::Json(std::stod(fmt::format("{:.6g}", value))) : json::number(value);
 }
 
 // The runs table's data: {variants, metrics: [{name, unit}], rows: [[variant index, seed,
 // outcome, end time, folder link, own report, message, mission completed, figures...]]}; a
-// figure that never happened is "never", one without a value null. Compact: 10^5 runs are
+// figure that never happened is "never", one without a value null, an infinite one
+// "Infinity". Compact: 10^5 runs are
 // about 10 MB, drawn a page at a time by page.js.
 json::Json runs_data(const std::vector<ReportRun>& runs, const std::vector<std::map<std::string, run::Figure>>& figures,
                      const fs::path& html_file) {

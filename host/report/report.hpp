@@ -111,6 +111,7 @@ struct RunMetrics {
   uint64_t seed = 0;
   std::string status;
   std::string message;
+  double end_time_s = no_value;  // when the run ended (simulation time); NaN where not given
   std::vector<Metric> metrics;
 };
 RunMetrics parse_metrics_json(std::string_view text);

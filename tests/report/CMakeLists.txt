@@ -21,6 +21,12 @@ report_error(error_malformed_metrics 1 "bad_metrics/metrics\\.json: line 3, colu
 report_error(error_unwritable_output 1 "cannot write '/proc/gnclab_cannot_write_here/report\\.html'"
              ${f}/tiny_run -o /proc/gnclab_cannot_write_here/report.html)
 report_error(usage_missing_run_dir 2 "gnclab report: missing RUN_DIR")
+report_error(usage_several_without_output 2 "several RUN_DIRs: give the report's file with -o FILE\\.html"
+             ${f}/tiny_run ${f}/metrics_only)
+report_error(usage_folder_twice 2 "'tests/report/fixtures/tiny_run/' is given twice"
+             ${f}/tiny_run ${f}/tiny_run/ -o "${out}/twice.html")
+report_error(error_several_one_without_log 1 "no log\\.csv in 'tests/report/fixtures/metrics_only'"
+             ${f}/tiny_run ${f}/metrics_only -o "${out}/several.html")
 add_test(NAME report.help COMMAND gnclab report --help)
 set_tests_properties(report.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab report \\[OPTIONS\\] RUN_DIR")
 

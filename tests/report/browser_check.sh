@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # browser_check.sh GNCLAB OUT_DIR
-# Flies the demo and three small compares, writes their reports and checks them in Debian's
-# headless chromium, driven by puppeteer-core (check_report.mjs says what it checks): every
-# chart drawn with data and no clipped tick label, nothing on the console, a row per metric,
-# the x-y view north up, east right, equal aspect, on a flight that turns right; the Monte
-# Carlo charts' per-seed traces and percentile bands, the CDFs, the runs table and its links;
-# long variant names; each variant's own reference. Screenshots to look at: OUT_DIR/report.png
-# (the demo) and OUT_DIR/compare.png (the filter compare).
+# Flies the demo and three small compares, writes their reports and an overlay of two run
+# folders, and checks them in Debian's headless chromium, driven by puppeteer-core
+# (check_report.mjs says what it checks): every chart drawn with data and no clipped tick
+# label, nothing on the console, a row per metric, the x-y view north up, east right, equal
+# aspect, on a flight that turns right; the Monte Carlo charts' per-seed traces and percentile
+# bands, the CDFs, the runs table and its links; long variant names; each variant's own
+# reference; the overlay's groups. Screenshots to look at: OUT_DIR/report.png (the demo) and
+# OUT_DIR/compare.png (the filter compare).
 set -euo pipefail
 gnclab=$1 out=$2
 fail() { echo "FAIL: $*"; exit 1; }
@@ -22,6 +23,10 @@ rm -rf "$out" && mkdir -p "$out"
   fail "the long-names compare failed: $(tail -3 "$out/long.txt")"
 "$gnclab" compare tests/report/scenarios/own_references.toml -o "$out/references" >"$out/references.txt" 2>&1 ||
   fail "the references compare failed: $(tail -3 "$out/references.txt")"
+# Two run folders overlaid: seed 1 of two variants above; both folders are named seed_1, so
+# each group is named with its parent folder too.
+a="$out/compare/omega_c_0.2/seed_1" b="$out/compare/omega_c_0.5/seed_1"
+"$gnclab" report "$a" "$b" -o "$out/overlay.html" >/dev/null || fail "the overlay of two run folders failed"
 
 # Chromium may start slowly on a loaded machine: check_report.mjs allows it 5 minutes.
 node "$(dirname "$0")/check_report.mjs" \
@@ -29,6 +34,7 @@ node "$(dirname "$0")/check_report.mjs" \
   monte-carlo "$out/compare/report.html" "$out/compare/runs.csv" --screenshot "$out/compare.png" \
   long-names "$out/long/report.html" cascaded_pid_with_the_thesis_gains_and_a_long_descriptive_name \
     inner_loop_pid_with_the_thesis_gains_and_a_long_descriptive_name \
-  references "$out/references/report.html" || fail "the reports are drawn wrong (above)"
+  references "$out/references/report.html" \
+  overlay "$out/overlay.html" omega_c_0.2/seed_1 omega_c_0.5/seed_1 || fail "the reports are drawn wrong (above)"
 head -c 8 "$out/report.png" | grep -q PNG || fail "no screenshot $out/report.png"
-echo "ok: the demo's report, a Monte Carlo compare's, long names and own references as drawn; screenshots $out/report.png, $out/compare.png"
+echo "ok: the demo's report, a Monte Carlo compare's, long names, own references and an overlay as drawn; screenshots $out/report.png, $out/compare.png"

@@ -16,6 +16,9 @@
 //       name once in the legend table
 //   node check_report.mjs references REPORT.html                  each variant's own reference
 //       where it differs (x), one shared where not (y)
+//   node check_report.mjs overlay REPORT.html NAME...              gnclab report of several run
+//       folders: each a group on the charts (its truth in the legend), a metrics column and a
+//       runs-table row each, whose links open files that exist
 //
 // Several checks may follow one another on one command line (one browser start); with
 // --screenshot FILE.png after a REPORT.html, that page is also saved as a picture to look at.
@@ -238,8 +241,30 @@ async function checkReferences(file) {
   return page;
 }
 
+async function checkOverlay(file, names) {
+  const page = await open(file);
+  const report = await page.evaluate(() => JSON.parse(document.getElementById("report-data").textContent));
+  if (JSON.stringify(report.groups.map(g => g.name)) !== JSON.stringify(names) || report.band)
+    problem(file, `groups ${report.groups.map(g => g.name)} (band ${report.band}), expected the folders ${names}`);
+  // Long names are V1, V2 on the charts, the legend table gives the full ones.
+  const legend = Object.fromEntries(await page.$$eval("#variant-legend tbody tr",
+      trs => trs.map(tr => [tr.children[1].textContent, tr.children[0].textContent.trim()])));
+  const labels = await page.$$eval("#chart-position_x .u-label", ls => ls.map(l => l.textContent));
+  for (const name of names)
+    if (!labels.includes(`${legend[name] ?? name} truth`)) problem(file, `position_x: no curve of ${name} among ${labels}`);
+  const columns = await page.$$eval("#metrics thead th", ths => ths.map(th => th.textContent));
+  for (const name of names)
+    if (!columns.includes(name)) problem(file, `the metrics table has no column ${name}: ${columns}`);
+  const rows = await page.$$eval("#runs tbody tr", trs => trs.length);
+  if (rows !== names.length) problem(file, `runs table: ${rows} rows, expected ${names.length}`);
+  for (const link of await page.$$eval("#runs tbody a", as => as.map(a => a.href)))
+    if (!fs.existsSync(fileURLToPath(link))) problem(file, `runs table links ${link}, which does not exist`);
+  return page;
+}
+
 const argv = process.argv.slice(2);
-const checks = {run: [checkRun, 3], "monte-carlo": [checkMonteCarlo, 2], "long-names": [checkLongNames, -1], references: [checkReferences, 1]};
+const checks = {run: [checkRun, 3], "monte-carlo": [checkMonteCarlo, 2], "long-names": [checkLongNames, -1],
+                references: [checkReferences, 1], overlay: [checkOverlay, -1]};
 try {
   let done = 0;
   while (argv.length) {
@@ -250,7 +275,7 @@ try {
       const next = argv.findIndex((a, i) => i > 0 && (a in checks || a === "--screenshot"));
       args = argv.splice(0, next < 0 ? argv.length : next);
     } else args = argv.splice(0, count);
-    const page = check === checkLongNames ? await check(args[0], args.slice(1)) : await check(...args);
+    const page = count < 0 ? await check(args[0], args.slice(1)) : await check(...args);
     if (argv[0] === "--screenshot") {
       argv.shift();
       await page.setViewport({width: 1400, height: 2400});
