@@ -185,8 +185,9 @@ std::string render_page(const ReportInput& input, const MetricsTable& table, con
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{0}</title>\n"
       "<style>\n{1}\n{2}</style>\n</head>\n<body>\n<header>\n<h1>{0}</h1>\n<p class=\"meta\">{3}</p>\n"
       "<p class=\"hint\">Drag across a chart to zoom, double-click to reset, click a legend entry to "
-      "hide or show its curve. Curves are decimated for display (about 2000 points each, peaks "
-      "kept); the metrics use every sample.</p>\n</header>\n"
+      "hide or show its curve; PNG and CSV under a chart save it as a picture or its data. Curves "
+      "are decimated for display (about 2000 points each, peaks kept); the metrics use every "
+      "sample.</p>\n</header>\n"
       "<section id=\"metrics\">\n<h2>Metrics</h2>\n{4}{5}</section>\n",
       escape_html(input.title), assets::uplot_css, assets::page_css, meta_line(input), metrics_table(table),
       failed_runs(input.runs));

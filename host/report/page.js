@@ -115,6 +115,46 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     el.dataset.plotHeight = String(u.bbox.height / devicePixelRatio);
   }
 
+  // Every chart exports what it draws: PNG (the canvas, as drawn) and CSV (its data: one row per
+  // x for a time chart, one row per point for the x-y view and the CDFs). The browser test calls
+  // the same functions (el.exportPng, el.exportCsv) that the links use.
+  function chartCsv(u) {
+    const quote = t => /[",\n]/.test(t) ? `"${t.replace(/"/g, '""')}"` : t;
+    const cell = v => v == null ? "" : String(v);
+    const lines = [];
+    if (u.mode === 2) {
+      lines.push("series,x,y");
+      u.series.forEach((s, i) => {
+        if (i === 0 || !u.data[i]) return;
+        const [xs, ys] = u.data[i];
+        xs.forEach((x, j) => { if (x != null && ys[j] != null) lines.push(`${quote(s.label)},${x},${ys[j]}`); });
+      });
+    } else {
+      lines.push(u.series.map(s => quote(String(s.label))).join(","));
+      u.data[0].forEach((x, j) => lines.push(u.data.map(d => cell(d[j])).join(",")));
+    }
+    return lines.join("\n") + "\n";
+  }
+  function exportable(el, u, name) {
+    el.exportPng = () => u.ctx.canvas.toDataURL("image/png");
+    el.exportCsv = () => chartCsv(u);
+    const bar = document.createElement("div");
+    bar.className = "export";
+    for (const [kind, make] of [["png", () => el.exportPng()],
+                                ["csv", () => URL.createObjectURL(new Blob([el.exportCsv()], {type: "text/csv"}))]]) {
+      const a = bar.appendChild(document.createElement("a"));
+      a.textContent = kind.toUpperCase();
+      a.download = `${name}.${kind}`;
+      a.href = "#";
+      a.title = kind === "png" ? "the chart as a picture" : "the chart's data as CSV";
+      // Made when asked for: a page of 50 charts keeps no 50 pictures in memory.
+      a.addEventListener("click", () => { a.href = make(); });
+      bar.append(" ");
+    }
+    el.appendChild(bar);
+    return u;
+  }
+
   function timeChart(el, chart) {
     const series = [{label: "t [s]", value: (u, v) => number(v)}], tables = [], bands = [], edges = {};
     const perGroup = [], references = [];
@@ -131,7 +171,8 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
         if (!report.band || !banded(s.kind)) continue;
         const median = series.length - 1, edge = {class: "band-edge", stroke: st.stroke + "55", width: 0.5};
         table.push(d.high, d.low);
-        series.push({label: "90 %", ...edge}, {label: "10 %", ...edge});
+        // Named in full (the legend hides them): the CSV export's columns say whose they are.
+        series.push({label: `${label(s, group, g)} 90 %`, ...edge}, {label: `${label(s, group, g)} 10 %`, ...edge});
         bands.push({series: [median + 1, median + 2], fill: st.stroke + "2a"});
         edges[median] = [median + 1, median + 2];
         medians.push([s, median]);
@@ -143,7 +184,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
         for (const [s, median] of medians) {
           if (!trace.data[s.signal]) continue;
           own.push(trace.data[s.signal]);
-          series.push({label: `${groupName(g)} seed ${trace.seed}`, value: (u, v) => number(v), ...traceStyle(g)});
+          series.push({label: `${groupName(g)} seed ${trace.seed} ${s.label}`, value: (u, v) => number(v), ...traceStyle(g)});
           edges[median].push(series.length - 1);
         }
         if (own.length > 1) tables.push(own);
@@ -166,7 +207,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       title += ` (off scale: ${off.map(e => groupName(e.g)).join(", ")})`;
       el.dataset.offScale = off.map(e => groups[e.g].name).join(",");
     }
-    new uPlot({
+    exportable(el, new uPlot({
       width: el.clientWidth, height: 240, title,
       scales: {x: {time: false}, y: {range: yRange}}, series, bands,
       axes: [{label: "t [s]", labelSize: 20}, {size: axisSize, values: ticks}],
@@ -175,7 +216,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       hooks: {setSeries: [(u, i, opts) => {
         if (opts.show != null) for (const e of edges[i] || []) u.setSeries(e, {show: opts.show});
       }], draw: [u => recordAxes(u, el)]},
-    }, tables.length === 1 ? tables[0] : uPlot.join(tables), el);
+    }, tables.length === 1 ? tables[0] : uPlot.join(tables), el), chart.id);
   }
 
   // Straight segments in data order: uPlot's line path assumes x sorted, a trajectory is not.
@@ -278,7 +319,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       return [mid - half, mid + half];
     };
     const size = Math.min(el.parentElement.clientWidth, 560);
-    new uPlot({
+    exportable(el, new uPlot({
       mode: 2, width: size, height: size, title, series, legend: {live: false},
       scales: {x: {time: false, range: u => equal(u, 0)}, y: {range: u => equal(u, 1)}},
       axes: [{label: "east: y [m]", labelSize: 20, values: ticks},
@@ -289,7 +330,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
         // plot box known.
         ready: [u => u.batch(() => { u.setScale("x", {min: null, max: null}); u.setScale("y", {min: null, max: null}); })],
       },
-    }, data, el);
+    }, data, el), chart.id);
     el.dataset.references = String(referenceCount);
     el.dataset.horizontal = "east";
     el.dataset.vertical = "north";
@@ -331,14 +372,14 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     });
     const span = minimumSpan[cdf.unit] ?? 1e-6;
     el.dataset.curves = String(data.length - 1);
-    new uPlot({
+    exportable(el, new uPlot({
       mode: 2, width: el.clientWidth, height: 240, title: `${cdf.name} [${cdf.unit}]`.replace(" []", ""), series,
       legend: {live: false},
       scales: {x: {time: false, range: () => spanned(lo, hi, span)}, y: {range: () => [0, 1]}},
       axes: [{label: `${cdf.name} ${cdf.unit ? `[${cdf.unit}]` : ""}`, labelSize: 20, values: ticks},
              {label: "share of runs", labelSize: 20, size: axisSize, values: ticks}],
       hooks: {draw: [u => recordAxes(u, el)]},
-    }, data, el);
+    }, data, el), `cdf_${cdf.name}`);
     // A variant without a single value (every run failed) has no curve: it is named instead.
     el.dataset.empty = String(empty.length);
     if (empty.length) {

@@ -2,7 +2,8 @@
 // (third_party/browser, from the npm registry; it downloads no browser) and checks what a
 // person would see. Every page: each chart drawn with data (page.js marks <body
 // data-charts-rendered="N">), no tick label wider than its axis leaves room for, no chart
-// squeezed below its quantity's minimum span, nothing on the console. Then, per kind of page:
+// squeezed below its quantity's minimum span, nothing on the console, a CSV export of every
+// chart holding every value it draws and PNG / CSV links. Then, per kind of page:
 //
 //   node check_report.mjs run REPORT.html LOG.csv METRICS.json   one run: a row per metric; the
 //       x-y view north up, east right, equal aspect, its time marks where the log puts the
@@ -93,9 +94,29 @@ async function open(file) {
   return page;
 }
 
-// What page.js recorded on each chart element (uPlot draws on a canvas, the DOM has no labels).
+// What page.js recorded on each chart element (uPlot draws on a canvas, the DOM has no labels),
+// with what its CSV export holds: the values (non-empty cells but a time chart's t column; the
+// points of an x-y view or CDF) and the names of its download links.
 const charts = page => page.evaluate(() => Object.fromEntries(
-  [...document.querySelectorAll("div.chart")].map(el => [el.id.slice(6), {...el.dataset}])));
+  [...document.querySelectorAll("div.chart")].map(el => {
+    const [head, ...rows] = el.exportCsv ? el.exportCsv().trim().split("\n") : [];
+    const pointsCsv = head === "series,x,y";
+    const values = rows.reduce((n, r) => n + (pointsCsv ? 1 : r.split(",").slice(1).filter(v => v !== "").length), 0);
+    const links = [...el.querySelectorAll(".export a")].map(a => a.download).join(" ");
+    return [el.id.slice(6), {...el.dataset, csvValues: String(values), links}];
+  })));
+
+// A chart's PNG export: a PNG picture as wide and high as its canvas.
+async function checkPng(page, file, name) {
+  const png = await page.evaluate(id => {
+    const el = document.getElementById(`chart-${id}`), canvas = el.querySelector("canvas");
+    return {url: el.exportPng(), width: canvas.width, height: canvas.height};
+  }, name);
+  const bytes = Buffer.from(png.url.replace(/^data:image\/png;base64,/, ""), "base64");
+  if (!png.url.startsWith("data:image/png;base64,") || bytes.toString("latin1", 1, 4) !== "PNG" ||
+      bytes.readUInt32BE(16) !== png.width || bytes.readUInt32BE(20) !== png.height)
+    problem(file, `${name}: its PNG export is not a ${png.width} x ${png.height} PNG`);
+}
 
 async function checkCharts(page, file) {
   const all = await charts(page);
@@ -109,6 +130,10 @@ async function checkCharts(page, file) {
       if (vertical && +c[`${axis}LabelWidth`] > +c[`${axis}LabelRoom`] + 0.5)
         problem(file, `${name}: ${axis}'s widest tick label is ${c[`${axis}LabelWidth`]} px, its room ${c[`${axis}LabelRoom`]} px: clipped`);
     }
+    // Its exports: the CSV holds every value drawn (a time chart: a row per x, a column per
+    // curve; the x-y view and the CDFs: a row per point), the links name the chart's files.
+    if (c.csvValues !== c.points) problem(file, `${name}: its CSV holds ${c.csvValues} values, the chart draws ${c.points}`);
+    if (c.links !== `${name}.png ${name}.csv`) problem(file, `${name}: export links ${c.links}`);
     // A flat or zero series still spans its quantity's minimum (no 1e-12 noise blown up).
     if (c.minimumSpan && c.axis1Min !== undefined && +c.axis1Max - +c.axis1Min < +c.minimumSpan * (1 - 1e-9))
       problem(file, `${name}: its y axis spans ${+c.axis1Max - +c.axis1Min}, less than the minimum ${c.minimumSpan}`);
@@ -138,6 +163,8 @@ async function checkRun(file, log, metricsFile) {
                     "velocity_climb", "attitude_roll", "attitude_pitch", "attitude_yaw", "rate_p", "rate_q", "rate_r",
                     "control_thrust", "control_tau_psi", "motor_1", "motor_4", "debug_guidance_waypoint_index"])
     if (!all[id]) problem(file, `chart ${id} not drawn`);
+  await checkPng(page, file, "position_x");
+  await checkPng(page, file, "trajectory_xy");
   const xy = all.trajectory_xy, scale = checkXy(file, xy);
   if (!scale) return page;
   // Each time mark where the log's truth was at that time, mapped by the drawn scales.
@@ -176,6 +203,7 @@ async function checkMonteCarlo(file, runsCsv) {
   const report = await page.evaluate(() => JSON.parse(document.getElementById("report-data").textContent));
   const cdfs = Object.keys(all).filter(n => n.startsWith("cdf_"));
   if (!cdfs.includes("cdf_position_rms_error")) problem(file, `no CDF of position_rms_error among ${cdfs}`);
+  else await checkPng(page, file, "cdf_position_rms_error");
   for (const cdf of report.cdfs || []) {
     const column = `${cdf.name}${cdf.unit ? `_${cdf.unit.replace(/ /g, "_")}` : ""}`;
     if (JSON.stringify(cdf.variants.map(v => v.variant)) !== JSON.stringify(variants))
