@@ -97,6 +97,14 @@ Layout make_layout(const std::vector<std::string>& columns) {
                             {{"x", "y", "truth", "truth"},
                              {"est.x", "est.y", "estimate", "estimate"},
                              {"ref.x", "ref.y", "reference", "reference"}}}}});
+      // How far the vehicle is from where guidance asks it to be, per axis.
+      SectionSpec tracking{"Tracking error (reference - truth)", {}};
+      for (const State& s : states[0]) {
+        b.signal(std::string("trk.") + s.key, std::string("ref_") + s.column, s.scale, s.column);
+        tracking.charts.push_back({std::string("tracking_") + s.key, std::string(s.title) + " tracking error",
+                                   s.unit, false, {{std::string("trk.") + s.key, "", "error", "error"}}});
+      }
+      sections.push_back(std::move(tracking));
     }
   }
 
@@ -106,6 +114,33 @@ Layout make_layout(const std::vector<std::string>& columns) {
       errors.charts.push_back({std::string("error_") + s.key, std::string(s.title) + " error",
                                s.unit, false, {{std::string("err.") + s.key, "", "error", "error"}}});
   sections.push_back(std::move(errors));
+
+  // What the flight computer read: each sensor at its own rate, held between samples.
+  SectionSpec sensors{"Sensor readings", {}};
+  struct Sensor {
+    const char *column, *key, *title, *unit;
+    double scale;
+  };
+  constexpr Sensor readings[] = {
+      {"accel_x_m_s2", "accel_x", "accelerometer x (specific force, body)", "m/s^2", 1},
+      {"accel_y_m_s2", "accel_y", "accelerometer y", "m/s^2", 1},
+      {"accel_z_m_s2", "accel_z", "accelerometer z", "m/s^2", 1},
+      {"gyro_x_rad_s", "gyro_x", "gyro x", "deg/s", deg},
+      {"gyro_y_rad_s", "gyro_y", "gyro y", "deg/s", deg},
+      {"gyro_z_rad_s", "gyro_z", "gyro z", "deg/s", deg},
+      {"mag_x_uT", "mag_x", "magnetometer x", "uT", 1},
+      {"mag_y_uT", "mag_y", "magnetometer y", "uT", 1},
+      {"mag_z_uT", "mag_z", "magnetometer z", "uT", 1},
+      {"baro_alt_m", "baro", "barometer altitude", "m", 1},
+      {"range_m", "range", "ultrasonic range", "m", 1},
+      {"flow_x_m_s", "flow_x", "optical flow x", "m/s", 1},
+      {"flow_y_m_s", "flow_y", "optical flow y", "m/s", 1}};
+  for (const Sensor& r : readings) {
+    const std::string key = std::string("sensor.") + r.key;
+    b.signal(key, r.column, r.scale);
+    sensors.charts.push_back({std::string("sensor_") + r.key, r.title, r.unit, false, {{key, "", "reading", "signal"}}});
+  }
+  sections.push_back(std::move(sensors));
 
   SectionSpec control{"Control output", {}};
   struct Command {

@@ -60,7 +60,8 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
 
   // The smallest span a quantity's axis shows: an all-zero series or float noise of 1e-12
   // draws as the flat line it is, not as a signal autoscaled to fill the chart.
-  const minimumSpan = {"m": 0.05, "m/s": 0.05, "deg": 0.5, "deg/s": 1, "N": 0.05, "N m": 0.001, "s": 0.1};
+  const minimumSpan = {"m": 0.05, "m/s": 0.05, "m/s^2": 0.05, "deg": 0.5, "deg/s": 1, "uT": 0.5, "N": 0.05,
+                       "N m": 0.001, "s": 0.1};
   const spanned = (lo, hi, span) => {
     if (lo == null || hi == null || !isFinite(lo) || !isFinite(hi)) return [-span / 2, span / 2];
     const width = hi - lo;

@@ -161,7 +161,9 @@ async function checkRun(file, log, metricsFile) {
   if (Object.keys(all).length < 20) problem(file, `only ${Object.keys(all).length} charts`);
   for (const id of ["position_x", "position_y", "position_height", "trajectory_xy", "velocity_vx", "velocity_vy",
                     "velocity_climb", "attitude_roll", "attitude_pitch", "attitude_yaw", "rate_p", "rate_q", "rate_r",
-                    "control_thrust", "control_tau_psi", "motor_1", "motor_4", "debug_guidance_waypoint_index"])
+                    "control_thrust", "control_tau_psi", "motor_1", "motor_4", "debug_guidance_waypoint_index",
+                    "tracking_x", "tracking_y", "tracking_height", "sensor_accel_z", "sensor_gyro_x", "sensor_mag_x",
+                    "sensor_baro", "sensor_range", "sensor_flow_x"])
     if (!all[id]) problem(file, `chart ${id} not drawn`);
   await checkPng(page, file, "position_x");
   await checkPng(page, file, "trajectory_xy");

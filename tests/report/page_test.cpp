@@ -64,6 +64,28 @@ TEST_CASE("report: the page has every chart of the thesis and the metrics rows a
   CHECK(contains(html, "\"name\":\"run\",\"runs\":1,\"t\":[0,0.01,"));  // 200 rows: not decimated
 }
 
+TEST_CASE("report: the tracking error is reference - truth on each axis, and every sensor is drawn") {
+  const auto dir = scratch("page_tracking");
+  // Truth at x 0.25 m and 0.8 m high, asked for x 1 m and 1 m high; the gyro reads 0.01 rad/s.
+  write_log(dir / "log.csv", 50, [](const std::string& c, double) {
+    if (c == "x_m") return 0.25;
+    if (c == "ref_x_m") return 1.0;
+    if (c == "z_m") return -0.8;
+    if (c == "ref_z_m") return -1.0;
+    if (c == "gyro_x_rad_s") return 0.01;
+    return 0.0;
+  });
+  write_report({"t", "", "", {{"run", 1, dir / "log.csv", "", "completed", ""}}, {}}, dir / "report.html");
+  const std::string html = read_text(dir / "report.html");
+  CHECK(contains(html, "\"trk.x\":[0.75,0.75,"));      // 1 - 0.25
+  CHECK(contains(html, "\"trk.y\":[0,0,"));
+  CHECK(contains(html, "\"trk.height\":[0.2,0.2,"));   // height: 1 - 0.8, z down
+  CHECK(contains(html, "\"sensor.gyro_x\":[0.572958,")); // 0.01 rad/s in deg/s
+  for (const char* id : {"tracking_x", "tracking_y", "tracking_height", "sensor_accel_x", "sensor_accel_z",
+                         "sensor_gyro_z", "sensor_mag_y", "sensor_baro", "sensor_range", "sensor_flow_y"})
+    CHECK_MESSAGE(contains(html, fmt::format("id=\"chart-{}\"", id)), id);
+}
+
 TEST_CASE("report: an estimate that is zero throughout gives no estimate curve and no estimation error") {
   const auto dir = scratch("page_no_estimate");
   write_log(dir / "log.csv", 50, [](const std::string& c, double t) { return hover(c, t, false, 0); });

@@ -38,8 +38,10 @@ inline std::vector<std::string> log_columns() {
     for (const char* s : state) c.push_back(std::string(prefix) + s);
   for (const char* s : {"cmd_thrust_N", "cmd_tau_phi_N_m", "cmd_tau_theta_N_m", "cmd_tau_psi_N_m",
                         "motor1_cmd_N", "motor2_cmd_N", "motor3_cmd_N", "motor4_cmd_N", "motor1_N",
-                        "motor2_N", "motor3_N", "motor4_N", "flow_valid", "saturated", "on_ground",
-                        "guidance.waypoint_index"})
+                        "motor2_N", "motor3_N", "motor4_N", "accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2",
+                        "gyro_x_rad_s", "gyro_y_rad_s", "gyro_z_rad_s", "mag_x_uT", "mag_y_uT", "mag_z_uT",
+                        "baro_alt_m", "range_m", "flow_x_m_s", "flow_y_m_s", "flow_valid", "saturated",
+                        "on_ground", "guidance.waypoint_index"})
     c.push_back(s);
   return c;
 }
