@@ -17,8 +17,9 @@ namespace fs = std::filesystem;
 constexpr const char* report_description = R"(Writes one self-contained HTML file (default RUN_DIR/report.html) from the output folder of
 'gnclab run': the run's status and metrics (metrics.json), the thesis's plots of log.csv
 (position, XY trajectory, velocity, attitude, angular rate, estimation error, control and
-motor output; truth, estimate, reference), the tracking error, the sensor readings, the plugin
-debug signals and the scenario text when the scenario file is still where the run read it.
+motor output; truth, estimate, reference), the tracking error, the sensor readings, the flight
+mode (recovery and shutdown shaded on every chart), the plugin debug signals and the scenario
+text when the scenario file is still where the run read it.
 The file opens from disk without network: drag to zoom, double-click to reset, click a legend
 entry to hide or show a curve, save a chart as PNG or its data as CSV. Several RUN_DIRs (a run
 beside its SITL or PIL flight, two runs) are overlaid on every chart, each in its own colour

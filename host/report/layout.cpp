@@ -169,6 +169,12 @@ Layout make_layout(const std::vector<std::string>& columns) {
   }
   sections.push_back(std::move(motors));
 
+  // The flight computer's mode (host/run/simulation.cpp log_columns); page.js also shades the
+  // recovery and shutdown windows on every time chart of a single run.
+  b.signal("mode", "mode");
+  sections.push_back({"Flight mode", {{"mode", "flight mode: 0 calibrating, 1 flying, 2 recovery, 3 shutdown", "mode",
+                                       false, {{"mode", "", "mode", "signal"}}}}});
+
   // Plugin debug signals are the columns named "<slot>.<name>_<unit>".
   SectionSpec debug{"Plugin debug signals", {}};
   for (const std::string& column : columns) {

@@ -61,7 +61,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
   // The smallest span a quantity's axis shows: an all-zero series or float noise of 1e-12
   // draws as the flat line it is, not as a signal autoscaled to fill the chart.
   const minimumSpan = {"m": 0.05, "m/s": 0.05, "m/s^2": 0.05, "deg": 0.5, "deg/s": 1, "uT": 0.5, "N": 0.05,
-                       "N m": 0.001, "s": 0.1};
+                       "N m": 0.001, "s": 0.1, "mode": 3};
   const spanned = (lo, hi, span) => {
     if (lo == null || hi == null || !isFinite(lo) || !isFinite(hi)) return [-span / 2, span / 2];
     const width = hi - lo;
@@ -112,6 +112,8 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       for (const v of (u.mode === 2 ? d[1] : d) || []) if (v != null) points++;
     });
     el.dataset.points = String(points);
+    el.dataset.plotLeft = String(u.bbox.left / devicePixelRatio);
+    el.dataset.plotTop = String(u.bbox.top / devicePixelRatio);
     el.dataset.plotWidth = String(u.bbox.width / devicePixelRatio);
     el.dataset.plotHeight = String(u.bbox.height / devicePixelRatio);
   }
@@ -154,6 +156,32 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     }
     el.appendChild(bar);
     return u;
+  }
+
+  // A single run's recovery (mode 2) and shutdown (mode 3) windows, [mode, from, to] in s,
+  // shaded on every time chart: what the supervisor did, beside what it did it to.
+  const modeWindows = (() => {
+    const mode = !report.band && groups.length === 1 && groups[0].data.mode, t = groups[0]?.t, windows = [];
+    if (!mode) return windows;
+    for (let j = 0; j < mode.length; j++) {
+      const m = mode[j] >= 2 ? mode[j] : null, last = windows[windows.length - 1];
+      if (m == null) continue;
+      if (last && last[0] === m && last.end === j - 1) { last[2] = t[j]; last.end = j; } else {
+        const w = [m, t[j], t[j]];
+        w.end = j;
+        windows.push(w);
+      }
+    }
+    return windows.map(([m, from, to]) => [m, from, to]);
+  })();
+  const modeShade = {2: "rgba(255, 165, 0, 0.15)", 3: "rgba(120, 120, 120, 0.2)"};
+  function shadeModes(u) {
+    const {top, height} = u.bbox;
+    for (const [m, from, to] of modeWindows) {
+      const a = u.valToPos(from, "x", true), b = u.valToPos(to, "x", true);
+      u.ctx.fillStyle = modeShade[m];
+      u.ctx.fillRect(a, top, Math.max(b - a, 1), height);
+    }
   }
 
   function timeChart(el, chart) {
@@ -216,8 +244,9 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       // Hiding a mean through the legend hides its band too.
       hooks: {setSeries: [(u, i, opts) => {
         if (opts.show != null) for (const e of edges[i] || []) u.setSeries(e, {show: opts.show});
-      }], draw: [u => recordAxes(u, el)]},
+      }], drawClear: [shadeModes], draw: [u => recordAxes(u, el)]},
     }, tables.length === 1 ? tables[0] : uPlot.join(tables), el), chart.id);
+    el.dataset.modeWindows = JSON.stringify(modeWindows);
   }
 
   // Straight segments in data order: uPlot's line path assumes x sorted, a trajectory is not.

@@ -6,7 +6,7 @@
 # label, nothing on the console, a row per metric, the x-y view north up, east right, equal
 # aspect, on a flight that turns right; the Monte Carlo charts' per-seed traces and percentile
 # bands, the CDFs, the runs table and its links; long variant names; each variant's own
-# reference; the overlay's groups. Screenshots to look at: OUT_DIR/report.png (the demo) and
+# reference; the overlay's groups; the faulty-ESC flight's recovery and shutdown shaded. Screenshots to look at: OUT_DIR/report.png (the demo) and
 # OUT_DIR/compare.png (the filter compare).
 set -euo pipefail
 gnclab=$1 out=$2
@@ -23,6 +23,11 @@ rm -rf "$out" && mkdir -p "$out"
   fail "the long-names compare failed: $(tail -3 "$out/long.txt")"
 "$gnclab" compare tests/report/scenarios/own_references.toml -o "$out/references" >"$out/references.txt" 2>&1 ||
   fail "the references compare failed: $(tail -3 "$out/references.txt")"
+# The faulty-ESC flight: recovery past 15 deg, then shutdown past 20 deg (exit 0: the run
+# completes its 30 s with the motors off).
+"$gnclab" run scenarios/faults/faulty_esc_free_flight.toml -o "$out/faults" >"$out/faults.txt" 2>&1 ||
+  [ $? -eq 3 ] || fail "the faulty-ESC flight failed: $(tail -3 "$out/faults.txt")"
+"$gnclab" report "$out/faults" >/dev/null || fail "the faulty-ESC flight's report failed"
 # Two run folders overlaid: seed 1 of two variants above; both folders are named seed_1, so
 # each group is named with its parent folder too.
 a="$out/compare/omega_c_0.2/seed_1" b="$out/compare/omega_c_0.5/seed_1"
@@ -35,6 +40,7 @@ node "$(dirname "$0")/check_report.mjs" \
   long-names "$out/long/report.html" cascaded_pid_with_the_thesis_gains_and_a_long_descriptive_name \
     inner_loop_pid_with_the_thesis_gains_and_a_long_descriptive_name \
   references "$out/references/report.html" \
+  modes "$out/faults/report.html" "$out/faults/log.csv" \
   overlay "$out/overlay.html" omega_c_0.2/seed_1 omega_c_0.5/seed_1 || fail "the reports are drawn wrong (above)"
 head -c 8 "$out/report.png" | grep -q PNG || fail "no screenshot $out/report.png"
 echo "ok: the demo's report, a Monte Carlo compare's, long names, own references and an overlay as drawn; screenshots $out/report.png, $out/compare.png"

@@ -17,6 +17,8 @@
 //       name once in the legend table
 //   node check_report.mjs references REPORT.html                  each variant's own reference
 //       where it differs (x), one shared where not (y)
+//   node check_report.mjs modes REPORT.html LOG.csv                a run that recovered, then shut
+//       down: the mode chart, and the log's recovery and shutdown windows shaded on the charts
 //   node check_report.mjs overlay REPORT.html NAME...              gnclab report of several run
 //       folders: each a group on the charts (its truth in the legend), a metrics column and a
 //       runs-table row each, whose links open files that exist
@@ -271,6 +273,46 @@ async function checkReferences(file) {
   return page;
 }
 
+// A run whose supervisor recovered, then shut down: the mode chart, and every time chart shades
+// the log's recovery (mode 2) and shutdown (mode 3) windows where the log has them.
+async function checkModes(file, log) {
+  const page = await open(file);
+  const all = await charts(page);
+  if (!all.mode) problem(file, "no flight mode chart");
+  const rows = readCsv(log).map(r => [+r.t_s, +r.mode]), windows = [];
+  for (const [t, m] of rows) {
+    const last = windows[windows.length - 1];
+    if (last && last[0] === m && last.open) last[2] = t;
+    else { if (last) last.open = false; if (m >= 2) windows.push(Object.assign([m, t, t], {open: true})); }
+  }
+  if (windows.map(w => w[0]).join() !== "2,3") problem(file, `the log's windows ${JSON.stringify(windows)}: expected recovery, then shutdown`);
+  const x = all.position_x, drawn = JSON.parse(x?.modeWindows || "[]");
+  // Drawn from the decimated mode (two points per 1/1000 of the run): within two bins.
+  const bin = 2 * rows[rows.length - 1][0] / 1000;
+  if (drawn.length !== windows.length || drawn.some((d, i) => d[0] !== windows[i][0] ||
+      Math.abs(d[1] - windows[i][1]) > bin || Math.abs(d[2] - windows[i][2]) > bin))
+    problem(file, `position_x shades ${JSON.stringify(drawn)}, the log's windows are ${JSON.stringify(windows)}`);
+  // The shade is on the canvas (transparent where nothing is drawn): in the middle of each
+  // window, most of a column of the plot is orange (recovery) or grey (shutdown); a curve or a
+  // grid line crossing it may take a few pixels.
+  for (const [m, from, to] of windows) {
+    const px = +x.plotLeft + ((from + to) / 2 - +x.axis0Min) / (+x.axis0Max - +x.axis0Min) * +x.plotWidth;
+    const tinted = await page.evaluate((px, top, height, m) => {
+      const canvas = document.querySelector("#chart-position_x canvas"), r = devicePixelRatio;
+      const ctx = canvas.getContext("2d");
+      let n = 0, all = 0;
+      for (let y = top + 2; y < top + height - 2; y += 4, all++) {
+        const [red, green, blue, alpha] = ctx.getImageData(Math.round(px * r), Math.round(y * r), 1, 1).data;
+        const orange = red > blue + 100 && green > blue + 50, grey = Math.abs(red - blue) < 10 && Math.abs(red - green) < 10;
+        if (alpha > 0 && (m === 2 ? orange : grey)) n++;
+      }
+      return n / all;
+    }, px, +x.plotTop, +x.plotHeight, m);
+    if (!(tinted >= 0.8)) problem(file, `position_x: the mode ${m} window at ${from}-${to} s is not shaded (${tinted} of the column)`);
+  }
+  return page;
+}
+
 async function checkOverlay(file, names) {
   const page = await open(file);
   const report = await page.evaluate(() => JSON.parse(document.getElementById("report-data").textContent));
@@ -294,7 +336,7 @@ async function checkOverlay(file, names) {
 
 const argv = process.argv.slice(2);
 const checks = {run: [checkRun, 3], "monte-carlo": [checkMonteCarlo, 2], "long-names": [checkLongNames, -1],
-                references: [checkReferences, 1], overlay: [checkOverlay, -1]};
+                references: [checkReferences, 1], overlay: [checkOverlay, -1], modes: [checkModes, 2]};
 try {
   let done = 0;
   while (argv.length) {
