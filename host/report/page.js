@@ -12,23 +12,32 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
   const kindColour = {truth: "#1f77b4", estimate: "#ff7f0e", reference: "#222222", error: "#d62728",
                       command: "#ff7f0e", actual: "#1f77b4", signal: "#6a3d9a"};
   const kindDash = {estimate: [6, 3], reference: [2, 3], command: [6, 3]};
-  // The reference comes from the scenario, the same for every group: drawn once, in its own
-  // colour.
-  const shared = kind => single || kind === "reference";
-  const style = (kind, g) => ({
-    stroke: shared(kind) ? kindColour[kind] : palette[g % palette.length], dash: kindDash[kind], width: 1.5,
+  // Monte Carlo: the median over every run (with its 10-90 % band and a few runs' own traces).
+  const values = d => report.band ? d.median : d;
+  // Each group's own reference: drawn where it differs from every group's before it (variants
+  // may fly other waypoints). When all groups share one it is drawn once, in its own colour.
+  const sameCurve = (g, k, signals) => JSON.stringify(groups[g].t) === JSON.stringify(groups[k].t) &&
+      signals.every(x => JSON.stringify(values(groups[g].data[x])) === JSON.stringify(values(groups[k].data[x])));
+  const referenceCache = {};
+  const referenceGroups = s => {
+    const signals = [s.signal, s.signal_y].filter(x => x), key = signals.join("|");
+    return referenceCache[key] ??= groups.map((group, g) => g).filter(g =>
+      signals.every(x => groups[g].data[x]) && !groups.slice(0, g).some((o, k) =>
+        signals.every(x => o.data[x]) && sameCurve(g, k, signals)));
+  };
+  const shared = s => single || (s.kind === "reference" && referenceGroups(s).length <= 1);
+  const style = (s, g) => ({
+    stroke: shared(s) ? kindColour[s.kind] : palette[g % palette.length], dash: kindDash[s.kind], width: 1.5,
   });
   // Long variant names would make every legend as wide as the page: the charts then say V1,
   // V2, ... and one table above them gives the full names.
   const shortNames = groups.length > 1 && groups.some(g => g.name.length > 12);
   const groupName = g => shortNames ? `V${g + 1}` : groups[g].name;
-  const label = (s, group, g) => shared(s.kind) ? s.label : `${groupName(g)} ${s.label}`;
-  const drawn = (s, g) => s.kind !== "reference" || g === 0;
+  const label = (s, group, g) => shared(s) ? s.label : `${groupName(g)} ${s.label}`;
+  const drawn = (s, g) => s.kind !== "reference" || referenceGroups(s).includes(g);
   // With several runs per group the band shows the spread; for reference and estimate the
   // mean alone keeps the chart readable.
   const banded = kind => kind !== "reference" && kind !== "estimate";
-  // Monte Carlo: the median over every run (with its 10-90 % band and a few runs' own traces).
-  const values = d => report.band ? d.median : d;
   const traceStyle = g => ({class: "trace", stroke: palette[g % palette.length] + "40", width: 0.6, spanGaps: true});
   // Four significant digits at any magnitude (uPlot's default rounds 0.0004 N m to 0).
   const number = v => v == null ? "--" : v === 0 ? "0" : Math.abs(v) < 1e-3 || Math.abs(v) >= 1e6
@@ -51,7 +60,8 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
 
   // The smallest span a quantity's axis shows: an all-zero series or float noise of 1e-12
   // draws as the flat line it is, not as a signal autoscaled to fill the chart.
-  const minimumSpan = {"m": 0.05, "m/s": 0.05, "deg": 0.5, "deg/s": 1, "N": 0.05, "N m": 0.001, "s": 0.1};
+  const minimumSpan = {"m": 0.05, "m/s": 0.05, "m/s^2": 0.05, "deg": 0.5, "deg/s": 1, "uT": 0.5, "N": 0.05,
+                       "N m": 0.001, "s": 0.1, "mode": 3};
   const spanned = (lo, hi, span) => {
     if (lo == null || hi == null || !isFinite(lo) || !isFinite(hi)) return [-span / 2, span / 2];
     const width = hi - lo;
@@ -102,8 +112,76 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       for (const v of (u.mode === 2 ? d[1] : d) || []) if (v != null) points++;
     });
     el.dataset.points = String(points);
+    el.dataset.plotLeft = String(u.bbox.left / devicePixelRatio);
+    el.dataset.plotTop = String(u.bbox.top / devicePixelRatio);
     el.dataset.plotWidth = String(u.bbox.width / devicePixelRatio);
     el.dataset.plotHeight = String(u.bbox.height / devicePixelRatio);
+  }
+
+  // Every chart exports what it draws: PNG (the canvas, as drawn) and CSV (its data: one row per
+  // x for a time chart, one row per point for the x-y view and the CDFs). The browser test calls
+  // the same functions (el.exportPng, el.exportCsv) that the links use.
+  function chartCsv(u) {
+    const quote = t => /[",\n]/.test(t) ? `"${t.replace(/"/g, '""')}"` : t;
+    const cell = v => v == null ? "" : String(v);
+    const lines = [];
+    if (u.mode === 2) {
+      lines.push("series,x,y");
+      u.series.forEach((s, i) => {
+        if (i === 0 || !u.data[i]) return;
+        const [xs, ys] = u.data[i];
+        xs.forEach((x, j) => { if (x != null && ys[j] != null) lines.push(`${quote(s.label)},${x},${ys[j]}`); });
+      });
+    } else {
+      lines.push(u.series.map(s => quote(String(s.label))).join(","));
+      u.data[0].forEach((x, j) => lines.push(u.data.map(d => cell(d[j])).join(",")));
+    }
+    return lines.join("\n") + "\n";
+  }
+  function exportable(el, u, name) {
+    el.exportPng = () => u.ctx.canvas.toDataURL("image/png");
+    el.exportCsv = () => chartCsv(u);
+    const bar = document.createElement("div");
+    bar.className = "export";
+    for (const [kind, make] of [["png", () => el.exportPng()],
+                                ["csv", () => URL.createObjectURL(new Blob([el.exportCsv()], {type: "text/csv"}))]]) {
+      const a = bar.appendChild(document.createElement("a"));
+      a.textContent = kind.toUpperCase();
+      a.download = `${name}.${kind}`;
+      a.href = "#";
+      a.title = kind === "png" ? "the chart as a picture" : "the chart's data as CSV";
+      // Made when asked for: a page of 50 charts keeps no 50 pictures in memory.
+      a.addEventListener("click", () => { a.href = make(); });
+      bar.append(" ");
+    }
+    el.appendChild(bar);
+    return u;
+  }
+
+  // A single run's recovery (mode 2) and shutdown (mode 3) windows, [mode, from, to] in s,
+  // shaded on every time chart: what the supervisor did, beside what it did it to.
+  const modeWindows = (() => {
+    const mode = !report.band && groups.length === 1 && groups[0].data.mode, t = groups[0]?.t, windows = [];
+    if (!mode) return windows;
+    for (let j = 0; j < mode.length; j++) {
+      const m = mode[j] >= 2 ? mode[j] : null, last = windows[windows.length - 1];
+      if (m == null) continue;
+      if (last && last[0] === m && last.end === j - 1) { last[2] = t[j]; last.end = j; } else {
+        const w = [m, t[j], t[j]];
+        w.end = j;
+        windows.push(w);
+      }
+    }
+    return windows.map(([m, from, to]) => [m, from, to]);
+  })();
+  const modeShade = {2: "rgba(255, 165, 0, 0.15)", 3: "rgba(120, 120, 120, 0.2)"};
+  function shadeModes(u) {
+    const {top, height} = u.bbox;
+    for (const [m, from, to] of modeWindows) {
+      const a = u.valToPos(from, "x", true), b = u.valToPos(to, "x", true);
+      u.ctx.fillStyle = modeShade[m];
+      u.ctx.fillRect(a, top, Math.max(b - a, 1), height);
+    }
   }
 
   function timeChart(el, chart) {
@@ -114,7 +192,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       for (const s of chart.series) {
         const d = group.data[s.signal];
         if (!d || !drawn(s, g)) continue;
-        const st = style(s.kind, g);
+        const st = style(s, g);
         table.push(values(d));
         series.push({label: label(s, group, g), value: (u, v) => number(v), ...st});
         (s.kind === "reference" ? references : mine).push(values(d));
@@ -122,7 +200,8 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
         if (!report.band || !banded(s.kind)) continue;
         const median = series.length - 1, edge = {class: "band-edge", stroke: st.stroke + "55", width: 0.5};
         table.push(d.high, d.low);
-        series.push({label: "90 %", ...edge}, {label: "10 %", ...edge});
+        // Named in full (the legend hides them): the CSV export's columns say whose they are.
+        series.push({label: `${label(s, group, g)} 90 %`, ...edge}, {label: `${label(s, group, g)} 10 %`, ...edge});
         bands.push({series: [median + 1, median + 2], fill: st.stroke + "2a"});
         edges[median] = [median + 1, median + 2];
         medians.push([s, median]);
@@ -134,7 +213,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
         for (const [s, median] of medians) {
           if (!trace.data[s.signal]) continue;
           own.push(trace.data[s.signal]);
-          series.push({label: `${groupName(g)} seed ${trace.seed}`, value: (u, v) => number(v), ...traceStyle(g)});
+          series.push({label: `${groupName(g)} seed ${trace.seed} ${s.label}`, value: (u, v) => number(v), ...traceStyle(g)});
           edges[median].push(series.length - 1);
         }
         if (own.length > 1) tables.push(own);
@@ -143,6 +222,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     });
     // For the browser test: how many per-seed traces and percentile bands this chart holds.
     el.dataset.traces = String(series.filter(x => x.class === "trace").length);
+    el.dataset.references = String(references.length);
     el.dataset.bands = String(bands.length);
     const span = minimumSpan[chart.unit] ?? 1e-6;
     el.dataset.minimumSpan = String(span);
@@ -156,7 +236,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       title += ` (off scale: ${off.map(e => groupName(e.g)).join(", ")})`;
       el.dataset.offScale = off.map(e => groups[e.g].name).join(",");
     }
-    new uPlot({
+    exportable(el, new uPlot({
       width: el.clientWidth, height: 240, title,
       scales: {x: {time: false}, y: {range: yRange}}, series, bands,
       axes: [{label: "t [s]", labelSize: 20}, {size: axisSize, values: ticks}],
@@ -164,8 +244,9 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       // Hiding a mean through the legend hides its band too.
       hooks: {setSeries: [(u, i, opts) => {
         if (opts.show != null) for (const e of edges[i] || []) u.setSeries(e, {show: opts.show});
-      }], draw: [u => recordAxes(u, el)]},
-    }, tables.length === 1 ? tables[0] : uPlot.join(tables), el);
+      }], drawClear: [shadeModes], draw: [u => recordAxes(u, el)]},
+    }, tables.length === 1 ? tables[0] : uPlot.join(tables), el), chart.id);
+    el.dataset.modeWindows = JSON.stringify(modeWindows);
   }
 
   // Straight segments in data order: uPlot's line path assumes x sorted, a trajectory is not.
@@ -213,7 +294,9 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     const series = [{}], data = [null];
     let lo = [Infinity, Infinity], hi = [-Infinity, -Infinity], labelled = null;  // [east, north]
     const perGroup = [];
+    let referenceCount = 0;
     const add = (xy, t, s, g, props) => {
+      if (s.kind === "reference") referenceCount++;
       let e = perGroup.find(p => p.g === g);
       if (!e) perGroup.push(e = {g, paths: []});
       e.paths.push(xy);
@@ -230,7 +313,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
           // Monte Carlo: the runs' own paths, truth only; a median of positions is a path
           // nobody flew.
           if (s.kind !== "truth") {
-            if (s.kind === "reference") add([values(east), values(north)], group.t, s, -1, {label: label(s, group, g), ...style(s.kind, g)});
+            if (s.kind === "reference") add([values(east), values(north)], group.t, s, -1, {label: label(s, group, g), ...style(s, g)});
             continue;
           }
           (group.traces || []).forEach((trace, k) => {
@@ -241,7 +324,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
           });
           continue;
         }
-        add([values(east), values(north)], group.t, s, g, {label: label(s, group, g), ...style(s.kind, g)});
+        add([values(east), values(north)], group.t, s, g, {label: label(s, group, g), ...style(s, g)});
       }
     });
     // Robust limits as on the time charts: a diverged group is left off the scale and named.
@@ -266,7 +349,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       return [mid - half, mid + half];
     };
     const size = Math.min(el.parentElement.clientWidth, 560);
-    new uPlot({
+    exportable(el, new uPlot({
       mode: 2, width: size, height: size, title, series, legend: {live: false},
       scales: {x: {time: false, range: u => equal(u, 0)}, y: {range: u => equal(u, 1)}},
       axes: [{label: "east: y [m]", labelSize: 20, values: ticks},
@@ -277,7 +360,8 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
         // plot box known.
         ready: [u => u.batch(() => { u.setScale("x", {min: null, max: null}); u.setScale("y", {min: null, max: null}); })],
       },
-    }, data, el);
+    }, data, el), chart.id);
+    el.dataset.references = String(referenceCount);
     el.dataset.horizontal = "east";
     el.dataset.vertical = "north";
   }
@@ -296,11 +380,160 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     if (first) first.parentNode.insertBefore(table, first);
   }
 
+  // The CDF of a headline metric over each variant's runs: the share of all its runs (failed
+  // ones included, so a variant with failures never reaches 1) whose value is at most x.
+  function cdfChart(el, cdf) {
+    const series = [{}], data = [null], empty = [];
+    let lo = Infinity, hi = -Infinity;
+    cdf.variants.forEach((v, k) => {
+      // The variant's colour and name as on the other charts (a variant none of whose runs
+      // left a log has no group there).
+      const found = groups.findIndex(group => group.name === v.variant), g = found < 0 ? k : found;
+      const name = found < 0 ? v.variant : groupName(g);
+      if (!v.x.length) return empty.push(`${name} (0 of ${v.runs} runs)`);
+      // The staircase: up at each value, across to the next.
+      const xs = [v.x[0]], ps = [0];
+      v.x.forEach((x, i) => { xs.push(x, v.x[i + 1] ?? x); ps.push(v.p[i], v.p[i]); });
+      lo = Math.min(lo, v.x[0]);
+      hi = Math.max(hi, v.x[v.x.length - 1]);
+      data.push([xs, ps]);
+      series.push({label: `${name} (${v.runs} runs)`, stroke: palette[g % palette.length], width: 1.5,
+                   paths: polyline, points: {show: false}, facets: [{scale: "x", auto: true}, {scale: "y", auto: true}]});
+    });
+    const span = minimumSpan[cdf.unit] ?? 1e-6;
+    el.dataset.curves = String(data.length - 1);
+    exportable(el, new uPlot({
+      mode: 2, width: el.clientWidth, height: 240, title: `${cdf.name} [${cdf.unit}]`.replace(" []", ""), series,
+      legend: {live: false},
+      scales: {x: {time: false, range: () => spanned(lo, hi, span)}, y: {range: () => [0, 1]}},
+      axes: [{label: `${cdf.name} ${cdf.unit ? `[${cdf.unit}]` : ""}`, labelSize: 20, values: ticks},
+             {label: "share of runs", labelSize: 20, size: axisSize, values: ticks}],
+      hooks: {draw: [u => recordAxes(u, el)]},
+    }, data, el), `cdf_${cdf.name}`);
+    // A variant without a single value (every run failed) has no curve: it is named instead.
+    el.dataset.empty = String(empty.length);
+    if (empty.length) {
+      const note = el.appendChild(document.createElement("p"));
+      note.className = "hint";
+      note.textContent = `no value: ${empty.join(", ")}`;
+    }
+  }
+
+  function cdfSection() {
+    if (!report.cdfs || !report.cdfs.length) return 0;
+    const section = document.createElement("section");
+    section.className = "charts";
+    section.id = "section-cdf";
+    section.innerHTML = "<h2>Distributions over the seeds (CDF)</h2><p class=\"hint\">Each variant's share of " +
+      "all its runs whose value is at most x, from its completed runs: a variant with failed runs " +
+      "stops below 1.</p><div class=\"grid\"></div>";
+    const first = document.querySelector("section.charts");
+    first ? first.parentNode.insertBefore(section, first) : document.body.appendChild(section);
+    const grid = section.querySelector(".grid");
+    for (const cdf of report.cdfs) {
+      const el = document.createElement("div");
+      el.className = "chart cdf";
+      el.id = `chart-cdf_${cdf.name}`;
+      grid.appendChild(el);
+      cdfChart(el, cdf);
+    }
+    return report.cdfs.length;
+  }
+
+  // Every run with its outcome and headline metrics, a page at a time (10^5 runs stay usable),
+  // filtered by variant, outcome and mission and sorted by any column; each links to its folder's files
+  // and, where the compare wrote one, to the run's own report.
+  function runsTable() {
+    const runs = report.runs;
+    if (!runs || !runs.rows.length) return;
+    const pageSize = 100, fixed = 8;  // variant, seed, outcome, end, folder, own report, message, mission
+    const mission = runs.rows.some(r => r[7] !== null);
+    const section = document.createElement("section");
+    section.id = "runs";
+    section.dataset.rows = String(runs.rows.length);
+    section.innerHTML = "<h2>Runs</h2><p class=\"controls\"><label>variant <select class=\"variant\"></select></label> " +
+      "<label>outcome <select class=\"outcome\"></select></label> " +
+      (mission ? "<label>mission <select class=\"mission\"></select></label> " : "") +
+      "<button class=\"previous\">&lt;</button> " +
+      "<span class=\"shown\"></span> <button class=\"next\">&gt;</button> <span class=\"hint\">click a heading to sort</span></p>" +
+      "<table class=\"runs\"><thead><tr></tr></thead><tbody></tbody></table>";
+    const metrics = document.getElementById("metrics");
+    metrics.parentNode.insertBefore(section, metrics.nextSibling);
+    const option = (select, value, text) => { const o = document.createElement("option"); o.value = value; o.textContent = text; select.appendChild(o); };
+    const variantSelect = section.querySelector(".variant"), outcomeSelect = section.querySelector(".outcome");
+    option(variantSelect, "", "all");
+    runs.variants.forEach((name, v) => option(variantSelect, String(v), name));
+    option(outcomeSelect, "", "all");
+    for (const o of [...new Set(runs.rows.map(r => r[2]))]) option(outcomeSelect, o, o.replace("_", " "));
+    const missionSelect = section.querySelector(".mission");
+    if (missionSelect) [["", "all"], ["true", "completed"], ["false", "not completed"]].forEach(([v, t]) => option(missionSelect, v, t));
+    // Columns: [heading, value of a row for sorting, cell text].
+    // A cell: a number, null (no value), "never", or "Infinity" / "-Infinity" (JSON has none).
+    const shown = v => v === null ? "-" : typeof v === "number" ? number(v) : v.replace("Infinity", "inf");
+    const sortKey = v => typeof v === "number" ? v : v === "-Infinity" ? -Infinity : Infinity;
+    const columns = [["variant", r => r[0], r => runs.variants[r[0]]], ["seed", r => r[1], r => String(r[1])],
+                     ["outcome", r => r[2], r => r[2].replace("_", " ")],
+                     ["ended [s]", r => sortKey(r[3]), r => shown(r[3])]];
+    if (mission) columns.push(["mission", r => r[7] === null ? -1 : +r[7], r => r[7] === null ? "-" : r[7] ? "completed" : "not completed"]);
+    runs.metrics.forEach((m, i) => columns.push([`${m.name}${m.unit ? ` [${m.unit}]` : ""}`,
+      r => sortKey(r[fixed + i]), r => shown(r[fixed + i])]));
+    columns.push(["message", r => r[6], r => r[6]]);
+    const head = section.querySelector("thead tr");
+    let sortBy = -1, descending = false, start = 0;
+    columns.forEach(([title], c) => {
+      const th = document.createElement("th");
+      th.textContent = title;
+      th.addEventListener("click", () => { descending = sortBy === c && !descending; sortBy = c; start = 0; draw(); });
+      head.appendChild(th);
+    });
+    head.appendChild(document.createElement("th")).textContent = "files";
+    const body = section.querySelector("tbody");
+    function draw() {
+      const v = variantSelect.value, o = outcomeSelect.value, m = missionSelect ? missionSelect.value : "";
+      let rows = runs.rows.filter(r => (v === "" || r[0] === +v) && (o === "" || r[2] === o) &&
+                                       (m === "" || String(r[7]) === m));
+      if (sortBy >= 0) {
+        const key = columns[sortBy][1];
+        rows = rows.map(r => [key(r), r]).sort((a, b) => (a[0] < b[0] ? -1 : a[0] > b[0] ? 1 : 0) * (descending ? -1 : 1)).map(x => x[1]);
+      }
+      start = Math.min(start, Math.max(0, rows.length - 1 - (rows.length - 1) % pageSize));
+      body.replaceChildren(...rows.slice(start, start + pageSize).map(r => {
+        const tr = document.createElement("tr");
+        if (r[2] !== "completed") tr.className = "bad";
+        for (const [, , text] of columns) tr.appendChild(document.createElement("td")).textContent = text(r);
+        const files = tr.appendChild(document.createElement("td"));
+        const link = (name, text) => {
+          const a = files.appendChild(document.createElement("a"));
+          a.href = `${r[4].split("/").map(encodeURIComponent).join("/")}/${name}`;
+          a.textContent = text;
+          files.append(" ");
+        };
+        if (r[4]) {
+          if (r[5]) link("report.html", "report");
+          link("metrics.json", "metrics");
+          link("log.csv", "log");
+        }
+        return tr;
+      }));
+      section.querySelector(".shown").textContent = rows.length
+          ? `${start + 1}-${Math.min(start + pageSize, rows.length)} of ${rows.length}` : "none";
+      section.dataset.shown = String(Math.min(pageSize, rows.length - start));
+    }
+    section.querySelector(".previous").addEventListener("click", () => { start = Math.max(0, start - pageSize); draw(); });
+    section.querySelector(".next").addEventListener("click", () => { start += pageSize; draw(); });
+    variantSelect.addEventListener("change", () => { start = 0; draw(); });
+    outcomeSelect.addEventListener("change", () => { start = 0; draw(); });
+    if (missionSelect) missionSelect.addEventListener("change", () => { start = 0; draw(); });
+    draw();
+  }
+
   let rendered = 0;
   for (const chart of report.charts) {
     const el = document.getElementById(`chart-${chart.id}`);
     (chart.xy ? xyChart : timeChart)(el, chart);
     rendered++;
   }
+  rendered += cdfSection();
+  runsTable();
   document.body.dataset.chartsRendered = String(rendered);
 })();

@@ -21,11 +21,18 @@ report_error(error_malformed_metrics 1 "bad_metrics/metrics\\.json: line 3, colu
 report_error(error_unwritable_output 1 "cannot write '/proc/gnclab_cannot_write_here/report\\.html'"
              ${f}/tiny_run -o /proc/gnclab_cannot_write_here/report.html)
 report_error(usage_missing_run_dir 2 "gnclab report: missing RUN_DIR")
+report_error(usage_several_without_output 2 "several RUN_DIRs: give the report's file with -o FILE\\.html"
+             ${f}/tiny_run ${f}/metrics_only)
+report_error(usage_folder_twice 2 "'tests/report/fixtures/tiny_run/' is given twice"
+             ${f}/tiny_run ${f}/tiny_run/ -o "${out}/twice.html")
+report_error(error_several_one_without_log 1 "no log\\.csv in 'tests/report/fixtures/metrics_only'"
+             ${f}/tiny_run ${f}/metrics_only -o "${out}/several.html")
 add_test(NAME report.help COMMAND gnclab report --help)
 set_tests_properties(report.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab report \\[OPTIONS\\] RUN_DIR")
 
-# Needs the built-in plugins the demo and the filter compare fly with, and Chromium
-# (third_party/setup.sh). check_charts.py reads what page.js recorded of each drawn chart.
+# Needs the built-in plugins the demo and the compares fly with, Debian's chromium and
+# puppeteer-core (third_party/setup.sh). check_report.mjs reads what page.js recorded of each
+# drawn chart.
 add_test(NAME report.demo_opens_in_headless_chromium
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/browser_check.sh" $<TARGET_FILE:gnclab> "${out}/demo"
          WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
