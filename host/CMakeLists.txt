@@ -5,7 +5,7 @@ add_custom_target(gnclab_version_stamp
   COMMAND "${CMAKE_COMMAND}" -D "OUTPUT=${version_cpp}" -D "SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     -D "VERSION=${PROJECT_VERSION}" -P "${CMAKE_CURRENT_SOURCE_DIR}/common/version.cmake"
   BYPRODUCTS "${version_cpp}" VERBATIM)
-add_library(gnclab_common STATIC common/suggest.cpp common/json.cpp common/text_file.cpp
+add_library(gnclab_common STATIC common/suggest.cpp common/json.cpp common/text_file.cpp common/fatal_signal.cpp
   "${version_cpp}")
 add_dependencies(gnclab_common gnclab_version_stamp)
 target_include_directories(gnclab_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
-#include <csignal>
 #include <cstring>
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -11,6 +10,7 @@
 #include <unistd.h>
 
 #include "common/error.hpp"
+#include "common/fatal_signal.hpp"
 
 namespace gnc::run {
 
@@ -20,9 +20,6 @@ constexpr std::size_t max_number_chars = 32;  // "-1.2345678901234567e-308" fits
 // Every row ends with its schema_version field.
 constexpr std::string_view schema_field = ",1";
 static_assert(log_schema_version == 1, "schema_field spells the version");
-
-// The log the fatal-signal handler saves; the most recently begun one when several are open.
-std::atomic<const CsvLog*> open_log{nullptr};
 
 // All of `size` bytes to fd, through partial writes and EINTR; write(2) alone, so the signal
 // handler may use it too. False on an error (errno tells which).
@@ -37,44 +34,6 @@ bool write_fully(int fd, const char* data, std::size_t size) {
   return true;
 }
 
-constexpr int saved_signals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTERM, SIGINT, SIGHUP};
-struct sigaction previous_action[NSIG];
-
-bool handler_installed[NSIG];
-
-// The other saved signals are blocked while this runs. It puts every one of them back to the
-// default, then raises this one again: once the handler returns, the process ends by it (core
-// or not), and a second signal that came meanwhile (compare's SIGTERM after the terminal's
-// SIGINT) ends it too instead of writing the rows a second time.
-void on_fatal_signal(int signal) {
-  if (const CsvLog* log = open_log.load()) log->write_pending_on_signal();
-  for (int s : saved_signals)
-    if (handler_installed[s]) sigaction(s, &previous_action[s], nullptr);
-  raise(signal);
-}
-
-// Only over the default disposition: an ignored signal (nohup) stays ignored, and a handler
-// someone else installed (a test framework, a sanitizer) keeps its signal.
-void install_handler_once() {
-  static const bool once = [] {
-    struct sigaction action {};
-    action.sa_handler = &on_fatal_signal;
-    sigemptyset(&action.sa_mask);
-    for (int signal : saved_signals) sigaddset(&action.sa_mask, signal);
-    action.sa_flags = 0;
-    for (int signal : saved_signals) {
-      struct sigaction current {};
-      if (sigaction(signal, nullptr, &current) != 0 || current.sa_handler != SIG_DFL ||
-          (current.sa_flags & SA_SIGINFO))
-        continue;
-      previous_action[signal] = current;
-      handler_installed[signal] = true;
-      sigaction(signal, &action, nullptr);
-    }
-    return true;
-  }();
-  (void)once;
-}
 }  // namespace
 
 CsvLog::CsvLog(const std::filesystem::path& file) : path_(file), buffer_(buffer_bytes) {
@@ -85,8 +44,7 @@ CsvLog::CsvLog(const std::filesystem::path& file) : path_(file), buffer_(buffer_
 }
 
 CsvLog::~CsvLog() {
-  const CsvLog* self = this;
-  open_log.compare_exchange_strong(self, nullptr);
+  stop_saving_on_signal(this);
   if (fd_ >= 0) ::close(fd_);
 }
 
@@ -111,8 +69,7 @@ void CsvLog::begin(const std::vector<Column>& columns) {
   header += ",schema_version\n";
   // Out at once, so that even a run that crashes on its first tick leaves a readable log.
   write_all(header.data(), header.size());
-  install_handler_once();
-  open_log = this;
+  save_on_fatal_signal(this);
 }
 
 void CsvLog::row(const double* values) {
@@ -144,8 +101,7 @@ void CsvLog::flush() {
 
 void CsvLog::end() {
   flush();
-  const CsvLog* self = this;
-  open_log.compare_exchange_strong(self, nullptr);
+  stop_saving_on_signal(this);
 }
 
 }  // namespace gnc::run

@@ -3,14 +3,15 @@
 // `schema_version`, is the layout's version (log_schema_version; CHANGELOG.md).
 //
 // Nothing is lost when a plugin crashes the process: while a log is open, a fatal signal
-// (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT), SIGTERM (compare's timeout), SIGINT (Ctrl-C) or
-// SIGHUP first writes the rows buffered so far, then takes its previous course. POSIX.
+// first writes the rows buffered so far (common/fatal_signal.hpp).
 #pragma once
 
 #include <atomic>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include "common/fatal_signal.hpp"
 
 namespace gnc::run {
 
@@ -34,7 +35,7 @@ class LogSink {
   virtual void end() = 0;
 };
 
-class CsvLog final : public LogSink {
+class CsvLog final : public LogSink, public SavedOnSignal {
  public:
   explicit CsvLog(const std::filesystem::path& file);  // throws gnc::Error if it cannot open
   ~CsvLog() override;
@@ -45,7 +46,7 @@ class CsvLog final : public LogSink {
   void end() override;
 
   // From the signal handler: the complete rows not yet written, with write(2) alone.
-  void write_pending_on_signal() const;
+  void write_pending_on_signal() const override;
 
  private:
   void flush();
