@@ -14,6 +14,7 @@ target_link_libraries(gnclab_common PUBLIC fmt::fmt nlohmann_json::nlohmann_json
 add_subdirectory(sim)
 add_subdirectory(plugins)
 add_subdirectory(scenario)
+add_subdirectory(log)
 add_subdirectory(run)
 add_subdirectory(compare)
 add_subdirectory(report)
