@@ -13,6 +13,7 @@
 #include "common/json.hpp"
 #include "common/text_file.hpp"
 #include "compare/fingerprint.hpp"
+#include "run/log_files.hpp"
 
 namespace gnc::compare {
 namespace {
@@ -81,9 +82,10 @@ std::string fly(const Plan& plan, RunOutcome run) {
                             error.message()));
   run::RunResult result;
   {
-    std::unique_ptr<run::CsvLog> log;
-    if (sc.output.log) log = std::make_unique<run::CsvLog>(run.folder / "log.csv");
-    result = run::simulate(sc, log.get());
+    // A [[variant]] table's name, as gnclab run --variant writes it (a whole file: its scenario's).
+    const Variant& v = plan.variants[run.variant];
+    const run::RunLogFiles logs(sc, run.folder, sc.output.log, v.from_variant_table ? v.name : std::string());
+    result = run::simulate(sc, logs.logs());
   }
   run.message = result.message;
   run.end_time_s = result.end_time_s;
@@ -245,12 +247,13 @@ bool keep_earlier(const Plan& plan, RunOutcome& run) {
   const std::optional<Outcome> simulated = simulator_outcome(*outcome);
   if (!simulated) return false;
   std::error_code error;
-  const fs::path log = run.folder / "log.csv";
-  if (plan.variants[run.variant].scenario.output.log) {
+  const scenario::Output& output = plan.variants[run.variant].scenario.output;
+  const fs::path log = run.folder / (output.log_format == scenario::LogFormat::ulog ? "log.ulg" : "log.csv");
+  if (output.log) {
     const auto size = fs::file_size(log, error);
     if (error || size == 0) return false;  // an empty log: cut off before it was written
   }
-  if (!plan.variants[run.variant].scenario.output.log) fs::remove(log, error);  // --no-log now
+  if (!output.log) fs::remove(log, error);  // --no-log now
   run.outcome = *simulated;
   run.message = one_line(*message);  // as a fresh run's message reaches the parent
   run.end_time_s = *end_time;

@@ -50,7 +50,22 @@ class HostFlightComputer final : public FlightComputer {
   }
 
   flight::TickResult step(const flight::TickInput& in, flight::TickOutput& out) override {
+    now_s_ = in.time_s;
     return core_->step(in, out);
+  }
+
+  std::size_t message_count() const override {
+    std::size_t n = 0;
+    for (const auto& i : instances_) n += i->messages().size();
+    return n;
+  }
+  std::vector<PluginMessage> messages() const override {
+    std::vector<PluginMessage> out;
+    for (const auto& i : instances_) {
+      const std::string who = fmt::format("{} '{}'", i->choice().slot, i->slot().descriptor->id);
+      for (const PluginInstance::Message& m : i->messages()) out.push_back({m.level, m.time_s, who, m.text});
+    }
+    return out;
   }
 
   std::string describe_fault(const flight::TickResult& fault) const override {
@@ -92,9 +107,11 @@ class HostFlightComputer final : public FlightComputer {
  private:
   void add(const scenario::PluginChoice& choice) {
     instances_.push_back(std::make_unique<PluginInstance>(choice, vehicle_, signals_, mission_));
+    instances_.back()->set_clock(&now_s_);
   }
 
   gnc_vehicle vehicle_;
+  float now_s_ = 0;  // the tick being stepped: the time plugin messages are said at
   SignalTable signals_;
   MissionProgress mission_;
   std::vector<std::unique_ptr<PluginInstance>> instances_;  // guidance, navigation..., controller(s)

@@ -26,6 +26,17 @@ class FlightComputer {
   virtual uint32_t estimated_fields() const = 0;
   // What the plugins warned about so far, each "<slot> '<id>': <message>".
   virtual std::vector<std::string> warnings() const = 0;
+  // What the plugins said through gnc_host.log, oldest first per plugin: the messages each
+  // instance keeps (run/plugin_instance.hpp), for the log. message_count() is cheap to poll
+  // every tick; messages() is for when it changed.
+  struct PluginMessage {
+    gnc_log_level level;
+    float time_s;
+    std::string who;  // "<slot> '<id>'"
+    std::string text;
+  };
+  virtual std::size_t message_count() const { return 0; }
+  virtual std::vector<PluginMessage> messages() const { return {}; }
   // The guidance's own mission outcome so far (ABI 1.1 report_mission); none reported by default.
   virtual MissionProgress mission() const { return {}; }
 };

@@ -45,7 +45,7 @@ void PluginInstance::log(void* context, gnc_log_level level, const char* message
   auto* self = static_cast<PluginInstance*>(context);
   const char* text = message ? message : "";
   if (level >= GNC_LOG_WARNING) self->last_problem_ = text;
-  if (self->messages_.size() < max_kept_messages) self->messages_.push_back({level, text});
+  if (self->messages_.size() < max_kept_messages) self->messages_.push_back({level, text, self->clock_s_ ? *self->clock_s_ : 0.0f});
   else ++self->dropped_messages_;
 }
 

@@ -43,10 +43,13 @@ class PluginInstance {
   struct Message {
     gnc_log_level level;
     std::string text;
+    float time_s;  // the flight tick's time it was said at (0 during init)
   };
   static constexpr std::size_t max_kept_messages = 20;
   const std::vector<Message>& messages() const { return messages_; }
   uint64_t dropped_messages() const { return dropped_messages_; }
+  // Where messages take their time from: the flight computer's current tick time (null: 0).
+  void set_clock(const float* time_s) { clock_s_ = time_s; }
   // The newest warning or error, kept whatever the count: why a failing step failed.
   const std::string& last_problem() const { return last_problem_; }
   // Calls to set_signal with a handle this instance did not declare (ignored), and the first.
@@ -72,6 +75,7 @@ class PluginInstance {
   uint64_t foreign_signal_sets_ = 0;
   int32_t first_foreign_handle_ = 0;
   bool in_init_ = false;  // declare_signal is refused outside init
+  const float* clock_s_ = nullptr;
   gnc_host host_{};
   void* memory_ = nullptr;
   flight::PluginSlot slot_{};

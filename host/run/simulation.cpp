@@ -85,6 +85,62 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log) {
 }
 
 RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& computer) {
+  return simulate(sc, RunLogs{log, nullptr}, computer);
+}
+
+RunResult simulate(const scenario::Scenario& sc, const RunLogs& logs) {
+  const std::unique_ptr<FlightComputer> computer = make_host_flight_computer(sc);
+  return simulate(sc, logs, *computer);
+}
+
+namespace {
+
+// The ULog records of one instant: each copies what the simulator holds into its topic's
+// packed struct (log/topics.hpp).
+void record_sensors(UlogRecorder& u, double t, unsigned sampled, const gnc_sensors& s) {
+  const uint64_t ts = ulog::timestamp_us(t);
+  auto fresh = [&](sim::SensorId id) { return (sampled >> unsigned(id)) & 1u; };
+  if (fresh(sim::SensorId::imu)) {
+    const float* a = s.accel_B_m_s2.value;
+    const float* g = s.gyro_B_rad_s.value;
+    u.write(ulog::ImuRecord{ts, t, a[0], a[1], a[2], g[0], g[1], g[2], s.accel_B_m_s2.valid,
+                            s.gyro_B_rad_s.valid, {}});
+  }
+  if (fresh(sim::SensorId::magnetometer)) {
+    const float* m = s.mag_B_uT.value;
+    u.write(ulog::MagnetometerRecord{ts, t, m[0], m[1], m[2], s.mag_B_uT.valid, {}});
+  }
+  if (fresh(sim::SensorId::barometer))
+    u.write(ulog::BarometerRecord{ts, t, s.baro_alt_m.value, s.baro_alt_m.valid, {}});
+  if (fresh(sim::SensorId::ultrasonic))
+    u.write(ulog::UltrasonicRecord{ts, t, s.range_m.value, s.range_m.valid, {}});
+  if (fresh(sim::SensorId::optical_flow))
+    u.write(ulog::OpticalFlowRecord{ts, t, s.flow_B_m_s.value[0], s.flow_B_m_s.value[1], s.flow_B_m_s.valid, {}});
+}
+
+void record_tick(UlogRecorder& u, double t, uint32_t tick, const sim::State& x, bool on_ground,
+                 const flight::TickOutput& out, const std::array<double, 4>& thrust_N,
+                 const Eigen::Vector3d& wind_I_m_s) {
+  const uint64_t ts = ulog::timestamp_us(t);
+  u.write(ulog::TruthRecord{ts, t, x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9], x[10],
+                            x[11], uint8_t(on_ground), {}});
+  const float* e = out.estimate.pos_I_m;
+  u.write(ulog::EstimateRecord{ts, t, e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8], e[9], e[10], e[11]});
+  const float* r = out.reference.pos_I_m;
+  u.write(ulog::ReferenceRecord{ts, t, r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], r[9], r[10], r[11]});
+  const float* m = out.command.moment_B_N_m;
+  const float* motor = out.motor_thrust_N;
+  u.write(ulog::CommandRecord{ts, t, tick, out.command.thrust_N, m[0], m[1], m[2], motor[0], motor[1],
+                              motor[2], motor[3], uint8_t(out.saturated), uint8_t(out.mode), {}});
+  u.write(ulog::MotorsRecord{ts, t, thrust_N[0], thrust_N[1], thrust_N[2], thrust_N[3]});
+  u.write(ulog::WindRecord{ts, t, wind_I_m_s.x(), wind_I_m_s.y(), wind_I_m_s.z()});
+}
+
+}  // namespace
+
+RunResult simulate(const scenario::Scenario& sc, const RunLogs& logs, FlightComputer& computer) {
+  LogSink* const log = logs.table;
+  UlogRecorder* const topics = logs.ulog;
   const sim::Vehicle& vehicle = sc.vehicle;  // the plant; the flight computer knows sc.known_vehicle()
   const bool plant_differs = sc.nominal_vehicle.has_value();
   const SignalTable& signals = computer.signals();
@@ -94,6 +150,9 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   const uint64_t log_decimation = sc.output.log_decimation;
   bool row_pending = false;  // this tick's row waits for the decimation (see below)
   if (log) log->begin(columns);
+  if (topics) topics->begin(sc, computer);
+  int last_mode = -1;                                     // flight_mode is logged on change
+  std::vector<uint8_t> fault_active(sc.faults.size(), 0);  // and each fault when it turns on or off
 
   const sim::Model model = sc.simulation.dynamics;
   const sim::GroundLimits ground_limits{sc.simulation.crash_speed_m_s, sim::GroundLimits{}.crash_tilt_rad};
@@ -185,7 +244,9 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
       const Eigen::Vector3d accel_I =
           on_ground ? Eigen::Vector3d::Zero()
                     : Eigen::Vector3d(sim::state_derivative(model, vehicle, x, trig, u).segment<3>(sim::VX));
-      sensor_suite.sample(t, sim::ideal_sensors(x, trig, accel_I, local_g, mag_field_I_uT), height_m);
+      const unsigned sampled =
+          sensor_suite.sample(t, sim::ideal_sensors(x, trig, accel_I, local_g, mag_field_I_uT), height_m);
+      if (topics) record_sensors(*topics, t, sampled, sensors);
     }
 
     if (flight_clock.due(t)) {
@@ -218,6 +279,21 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
                     out.saturated, int(out.mode));
       if (mission_completed_s < 0 && computer.mission().complete) mission_completed_s = t;
 
+      if (topics) {
+        record_tick(*topics, t, uint32_t(flight_clock.index()), x, on_ground, out, thrust_N, wind_I_m_s);
+        topics->signals(t, signals);
+        if (int(out.mode) != last_mode) {
+          last_mode = int(out.mode);
+          topics->write(ulog::FlightModeRecord{ulog::timestamp_us(t), t, uint8_t(last_mode), {}});
+        }
+        for (std::size_t i = 0; i < fault_active.size(); ++i) {
+          const uint8_t active = sc.faults[i].active(t);
+          if (active == fault_active[i]) continue;
+          fault_active[i] = active;
+          topics->write(ulog::FaultRecord{ulog::timestamp_us(t), t, uint16_t(i), uint8_t(sc.faults[i].kind), active, {}});
+        }
+        topics->messages(computer);
+      }
       if (log) {
         double* r = row.data();
         *r++ = t;
@@ -310,6 +386,10 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   if (log) {
     if (row_pending) log->row(row.data());
     log->end();
+  }
+  if (topics) {
+    topics->messages(computer);
+    topics->end(status_name(result.status), t, result.ticks);
   }
   result.end_time_s = t;
   result.metrics = metrics.finish(t, result.status == RunStatus::crashed);

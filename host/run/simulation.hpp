@@ -7,6 +7,7 @@
 
 #include "run/csv_log.hpp"
 #include "run/metrics.hpp"
+#include "run/ulog_recorder.hpp"
 #include "scenario/scenario.hpp"
 
 namespace gnc::run {
@@ -36,5 +37,14 @@ std::vector<Column> log_columns(const SignalTable& signals);
 
 // The same with another flight computer (a firmware board in the loop) in place of the host's.
 RunResult simulate(const scenario::Scenario& scenario, LogSink* log, FlightComputer& computer);
+
+// The logs a run may write, each optional: the wide flight-tick table (CSV) and the ULog
+// topics. simulate() begins and ends both.
+struct RunLogs {
+  LogSink* table = nullptr;
+  UlogRecorder* ulog = nullptr;
+};
+RunResult simulate(const scenario::Scenario& scenario, const RunLogs& logs, FlightComputer& computer);
+RunResult simulate(const scenario::Scenario& scenario, const RunLogs& logs);
 
 }  // namespace gnc::run

@@ -104,9 +104,15 @@ struct Environment {
   sim::WindConfig wind;                                   // off by default
 };
 
+enum class LogFormat { ulog, csv };
+
 struct Output {
-  bool log = true;             // write the CSV log
-  uint64_t log_decimation = 1;  // a row every N-th flight-computer tick (and the last one flown)
+  bool log = true;  // write the log
+  // log.csv (one row per flight tick) or log.ulg (each topic at its own instants)
+  LogFormat log_format = LogFormat::ulog;
+  // CSV: a row every N-th flight-computer tick (and the last one flown); ULog: every N-th
+  // record of each topic (events and messages all)
+  uint64_t log_decimation = 1;
 };
 
 struct Scenario {

@@ -72,33 +72,40 @@ void apply(Reading& reading, SampleOutcome outcome, Update update) {
 
 }  // namespace
 
-void SensorSuite::sample(double t, const SensorTruth& truth, double height_m) {
+unsigned SensorSuite::sample(double t, const SensorTruth& truth, double height_m) {
   gnc_sensors& r = readings_;
-  const SampleOutcome imu = begin_sample(SensorId::imu, t);
+  unsigned sampled = 0;
+  auto outcome = [&](SensorId id) {
+    const SampleOutcome o = begin_sample(id, t);
+    if (o != SampleOutcome::none) sampled |= 1u << unsigned(id);
+    return o;
+  };
+  const SampleOutcome imu = outcome(SensorId::imu);
   const double imu_dt = period_s_[std::size_t(SensorId::imu)];
   apply(r.accel_B_m_s2, imu,
         [&](gnc_reading3& a) { set3(a, accel_.sample(truth.accel_B_m_s2, imu_dt)); });
   apply(r.gyro_B_rad_s, imu, [&](gnc_reading3& g) {
     set3(g, gyro_.sample(truth.gyro_B_rad_s, imu_dt) + gyro_bias_rad_s(faults_, t));
   });
-  apply(r.mag_B_uT, begin_sample(SensorId::magnetometer, t),
+  apply(r.mag_B_uT, outcome(SensorId::magnetometer),
         [&](gnc_reading3& m) { set3(m, mag_.sample(truth.mag_B_uT)); });
-  apply(r.baro_alt_m, begin_sample(SensorId::barometer, t), [&](gnc_reading1& b) {
+  apply(r.baro_alt_m, outcome(SensorId::barometer), [&](gnc_reading1& b) {
     b.value = float(baro_.sample(static_pressure_Pa(environment_, height_m),
                                  period_s_[std::size_t(SensorId::barometer)]));
     b.valid = 1;
   });
-  apply(r.range_m, begin_sample(SensorId::ultrasonic, t), [&](gnc_reading1& u) {
+  apply(r.range_m, outcome(SensorId::ultrasonic), [&](gnc_reading1& u) {
     const RangeReading reading = range_.sample(truth.range_m, truth.range_valid);
     u.value = float(reading.range_m);
     u.valid = reading.valid;
   });
-  apply(r.flow_B_m_s, begin_sample(SensorId::optical_flow, t), [&](gnc_reading2& f) {
+  apply(r.flow_B_m_s, outcome(SensorId::optical_flow), [&](gnc_reading2& f) {
     const FlowReading reading = flow_.sample(truth.flow_B_m_s, truth.flow_valid, height_m);
     f.value[0] = float(reading.flow_B_m_s[0]);
     f.value[1] = float(reading.flow_B_m_s[1]);
     f.valid = reading.valid;
   });
+  return sampled;
 }
 
 void SensorSuite::clear_fresh() {

@@ -43,8 +43,9 @@ class SensorSuite {
   bool due(double t_s) const;
   double next_sample_s() const;
   // Samples every sensor due at t_s from `truth` (height_m: above the ground, for the
-  // barometer's pressure and the flow's noise); the others keep their readings.
-  void sample(double t_s, const SensorTruth& truth, double height_m);
+  // barometer's pressure and the flow's noise); the others keep their readings. Returns the
+  // sensors that took a sample now (dropped-out and frozen ones included), bit 1 << SensorId.
+  unsigned sample(double t_s, const SensorTruth& truth, double height_m);
   const gnc_sensors& readings() const { return readings_; }
   // After the flight computer read them: nothing is fresh until the next sample.
   void clear_fresh();
