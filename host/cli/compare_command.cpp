@@ -89,7 +89,10 @@ report::ReportInput report_input(const compare::Plan& plan, const compare::Summa
   in.title = fmt::format("gnclab compare: {}", fmt::join(names, " vs "));
   in.scenario_name = plan.variants.front().scenario.name;
   for (const compare::RunOutcome& r : runs) {
-    const fs::path log = r.folder / "log.csv";
+    // A run stopped mid-flight (a crash, the timeout) leaves its log under the partial name.
+    fs::path log = r.folder / "log.ulg";
+    for (const char* other : {"log.ulg.partial", "log.csv"})
+      if (!fs::exists(log)) log = r.folder / other;
     in.runs.push_back({plan.variants[r.variant].name, r.seed, fs::exists(log) ? log : fs::path(),
                        read_text_file(r.folder / "metrics.json").value_or(""), compare::outcome_name(r.outcome),
                        r.message});

@@ -7,7 +7,7 @@
 #include "common/error.hpp"
 #include "firmware/board_computer.hpp"
 #include "firmware/image_build.hpp"
-#include "run/csv_log.hpp"
+#include "run/log_files.hpp"
 #include "run/simulation.hpp"
 #include "scenario/scenario.hpp"
 
@@ -60,9 +60,8 @@ int fly(const FirmwareArgs& a, scenario::Scenario sc) {
   const firmware::BuiltImage image =
       firmware::build_image(sc, pil ? firmware::Board::qemu_an386 : firmware::Board::sitl, out / "image");
   const std::unique_ptr<firmware::BoardComputer> board = firmware::start_board(sc, image, out);
-  std::unique_ptr<run::CsvLog> log;
-  if (sc.output.log) log = std::make_unique<run::CsvLog>(out / "log.csv");
-  const run::RunResult result = run::simulate(sc, log.get(), *board);
+  const run::RunLogFiles logs(sc, out, sc.output.log);
+  const run::RunResult result = run::simulate(sc, logs.logs(), *board);
   fmt::print("{} ({}): {} after {:.3f} s ({} flight ticks)\n", sc.name, a.action,
              run::status_name(result.status), result.end_time_s, result.ticks);
   for (const std::string& w : board->warnings()) fmt::print(stderr, "gnclab: warning: {}\n", w);

@@ -13,7 +13,7 @@ namespace gnc::cli {
 namespace fs = std::filesystem;
 
 constexpr const char* report_description = R"(Writes one self-contained HTML file (default RUN_DIR/report.html) from the output folder of
-'gnclab run': the run's status and metrics (metrics.json), the thesis's plots of log.csv
+'gnclab run': the run's status and metrics (metrics.json), the thesis's plots of its log (log.ulg, or log.csv)
 (position, XY trajectory, velocity, attitude, angular rate, estimation error, control and
 motor output, plugin debug signals; truth, estimate, reference) and the scenario text when
 the scenario file is still where the run read it. The file opens from disk without network:
@@ -31,9 +31,12 @@ int report(const fs::path& run_dir, fs::path output) {
   std::error_code ec;
   if (!fs::is_directory(run_dir, ec))
     throw Error(fmt::format("'{}' is not a folder; give the output folder of 'gnclab run'", run_dir.string()));
-  const fs::path log = run_dir / "log.csv";
+  fs::path log = run_dir / "log.ulg";
+  for (const char* other : {"log.ulg.partial", "log.csv"})  // a run stopped mid-flight: partial
+    if (!fs::is_regular_file(log, ec)) log = run_dir / other;
   if (!fs::is_regular_file(log, ec))
-    throw Error(fmt::format("no log.csv in '{}'; was it written by 'gnclab run' with the log on?", run_dir.string()));
+    throw Error(fmt::format("no log.ulg or log.csv in '{}'; was it written by 'gnclab run' with the log on?",
+                            run_dir.string()));
 
   fs::path folder = fs::absolute(run_dir).lexically_normal();
   if (folder.filename().empty()) folder = folder.parent_path();  // "out/demo/"

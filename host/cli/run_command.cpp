@@ -13,6 +13,7 @@
 #include "compare/monte_carlo.hpp"
 #include "compare/plan.hpp"
 #include "run/flight_computer.hpp"
+#include "run/log_files.hpp"
 #include "run/run_estimate.hpp"
 #include "run/simulation.hpp"
 #include "lib/lqr/parameters.hpp"
@@ -25,8 +26,12 @@ namespace fs = std::filesystem;
 
 constexpr const char* run_description = R"(Flies SCENARIO and prints its metrics. Writes into DIR (default: out/<scenario name>, and
 out/<scenario name>/<variant>/seed_<n> for a variant):
-  log.csv        one row per flight-computer tick: time, truth, estimate, reference, command,
-                 motor thrusts, sensor readings, plugin debug signals
+  log.ulg        ([output] log_format = "ulog") ULog: truth, estimate, reference, command,
+                 motors, wind at each flight tick, each sensor at its own sample instants,
+                 flight-mode and fault events, plugin debug signals and messages, the run's
+                 info and parameters (read it with gnclab log info / export)
+  log.csv        ([output] log_format = "csv") one row per flight-computer tick: time, truth,
+                 estimate, reference, command, motor thrusts, sensor readings, debug signals
   metrics.json   the metrics, the run's status and why it ended early (if it did))";
 constexpr const char* run_footer = R"(With --variant and --seed, the very run `gnclab compare` flies for that variant and seed, its
 dispersion draw included (the logs are identical). Without --variant, a scenario with variants
@@ -98,6 +103,7 @@ void write_metrics_json(const fs::path& file, const scenario::Scenario& sc,
 struct OneRun {
   scenario::Scenario scenario;
   std::string variant_folder;  // empty for a file without [[variant]] tables
+  std::string variant;         // its name, likewise
 };
 
 OneRun select_run(const RunArgs& a, plugins::Registry& registry) {
@@ -123,7 +129,8 @@ OneRun select_run(const RunArgs& a, plugins::Registry& registry) {
   }
   const uint64_t seed = plan.monte_carlo.seeds.front();
   return {compare::for_seed(chosen->scenario, plan.monte_carlo.dispersion, seed),
-          has_variants ? fs::path(chosen->folder) / fmt::format("seed_{}", seed) : fs::path()};
+          has_variants ? fs::path(chosen->folder) / fmt::format("seed_{}", seed) : fs::path(),
+          has_variants ? chosen->name : std::string()};
 }
 
 int run(const RunArgs& a) {
@@ -140,13 +147,8 @@ int run(const RunArgs& a) {
     throw Error(fmt::format("cannot create the output folder '{}': {}; choose another with -o",
                             out_dir.string(), ec ? ec.message() : "not a folder"));
 
-  std::unique_ptr<run::CsvLog> log;
-  if (sc.output.log && !a.no_log) {
-    log = std::make_unique<run::CsvLog>(out_dir / "log.csv");
-  } else {
-    fs::remove(out_dir / "log.csv", ec);  // not an earlier run's log beside this run's metrics
-  }
-  const run::RunResult result = run::simulate(sc, log.get());
+  const run::RunLogFiles logs(sc, out_dir, sc.output.log && !a.no_log, one.variant);
+  const run::RunResult result = run::simulate(sc, logs.logs());
   for (const std::string& m : result.plugin_warnings) fmt::print(stderr, "gnclab: {}\n", m);
   write_metrics_json(out_dir / "metrics.json", sc, result);
 
@@ -246,7 +248,7 @@ Action add_run_command(CLI::App& gnclab) {
   cmd->add_option("--seed", a->seed, "fly seed N instead of simulation.seed (or the first [monte_carlo] seed)")
       ->type_name("N")
       ->check(non_negative_integer);
-  cmd->add_flag("--no-log", a->no_log, "no log.csv (as [output] log = false): metrics only");
+  cmd->add_flag("--no-log", a->no_log, "no log (as [output] log = false): metrics only");
   return [a] { return run(*a); };
 }
 

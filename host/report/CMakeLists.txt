@@ -19,4 +19,4 @@ add_custom_command(OUTPUT "${assets_cpp}"
 add_library(gnclab_report STATIC report.cpp page.cpp layout.cpp decimate.cpp csv_reader.cpp
   "${assets_cpp}")
 # gnclab_run: the metrics' own rule for "never" (run::never_happened).
-target_link_libraries(gnclab_report PUBLIC gnclab_common fmt::fmt PRIVATE gnclab_run)
+target_link_libraries(gnclab_report PUBLIC gnclab_common fmt::fmt PRIVATE gnclab_run gnclab_log_export)

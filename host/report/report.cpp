@@ -13,6 +13,8 @@
 
 #include "common/error.hpp"
 #include "common/json.hpp"
+#include "log/export.hpp"
+#include "log/ulog_reader.hpp"
 #include "report/csv_reader.hpp"
 #include "report/decimate.hpp"
 #include "common/text_file.hpp"
@@ -74,6 +76,45 @@ std::vector<Group> drawn_groups(const std::vector<ReportRun>& runs) {
   return groups;
 }
 
+// A run's flight-tick rows: log.csv streamed, or log.ulg's flight-tick table (log/export.hpp),
+// whose columns and values are those of the CSV log.
+class LogRows {
+ public:
+  explicit LogRows(const fs::path& log) {
+    if (log.extension() == ".ulg" || log.extension() == ".partial") {
+      table_ = ulog::flight_table(ulog::read(log));
+      for (const run::Column& c : table_.columns) columns_.push_back(c.name);
+    } else {
+      csv_.emplace(log);
+      columns_ = csv_->columns();
+    }
+  }
+  const std::vector<std::string>& columns() const { return columns_; }
+  bool next(std::vector<double>& row) {
+    if (csv_) return csv_->next(row);
+    if (next_ >= table_.rows()) return false;
+    const double* at = table_.values.data() + next_++ * columns_.size();
+    row.assign(at, at + columns_.size());
+    return true;
+  }
+
+ private:
+  std::optional<CsvReader> csv_;
+  ulog::FlightTable table_;
+  std::size_t next_ = 0;
+  std::vector<std::string> columns_;
+};
+
+// The time of a log's last flight tick; nullopt when it has none.
+std::optional<double> log_end_time(const fs::path& log) {
+  if (log.extension() != ".ulg" && log.extension() != ".partial") return last_row_time(log);
+  const ulog::Log l = ulog::read(log);
+  const ulog::Topic* command = l.topic("command");
+  const ulog::Field* t_s = command ? command->field("t_s") : nullptr;
+  if (!t_s || command->count() == 0) return std::nullopt;
+  return command->value(command->count() - 1, *t_s);
+}
+
 // Where one log holds a signal's columns; column -1: the log lacks them, the signal is NaN.
 struct Source {
   int column = -1, minus = -1;
@@ -116,7 +157,7 @@ class RunReader {
   const double* values() const { return values_.data(); }
 
  private:
-  CsvReader reader_;
+  LogRows reader_;
   int time_ = -1;
   std::vector<Source> sources_;
   std::vector<double> row_, values_;
@@ -153,7 +194,7 @@ GroupData line_data(const Group& group, const std::vector<SignalSpec>& signals) 
   double t = 0;
   while (reader.next(t)) {
     if (!decimator)  // the bins span the log, from its first row to its last
-      decimator.emplace(signals.size(), TimeBins(t, last_row_time(run.log_csv).value_or(t), display_bins));
+      decimator.emplace(signals.size(), TimeBins(t, log_end_time(run.log_csv).value_or(t), display_bins));
     decimator->add(t, reader.values());
   }
   GroupData data{group.name, 1, {}, {}, {}, {}};
@@ -326,7 +367,7 @@ void write_report(const ReportInput& input, const fs::path& html_file) {
   std::vector<std::string> columns;  // the union over the logs, in order of first appearance
   for (const Group& g : groups)
     for (const ReportRun* run : g.runs) {
-      const CsvReader header(run->log_csv);
+      const LogRows header(run->log_csv);
       for (const std::string& c : header.columns())
         if (std::find(columns.begin(), columns.end(), c) == columns.end()) columns.push_back(c);
     }
@@ -338,7 +379,7 @@ void write_report(const ReportInput& input, const fs::path& html_file) {
   if (band) {
     double t_last = 0;
     for (const Group& g : groups)
-      for (const ReportRun* run : g.runs) t_last = std::max(t_last, last_row_time(run->log_csv).value_or(0));
+      for (const ReportRun* run : g.runs) t_last = std::max(t_last, log_end_time(run->log_csv).value_or(0));
     const TimeBins bins(0, t_last, display_bins), trace_grid(0, t_last, trace_bins);
     const std::size_t traces = std::max<std::size_t>(1, trace_budget / std::max<std::size_t>(groups.size(), 1));
     for (const Group& g : groups) data.push_back(band_data(g, signals, bins, trace_grid, traces));

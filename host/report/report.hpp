@@ -27,7 +27,7 @@ namespace gnc::report {
 struct ReportRun {
   std::string variant;            // group name; also the metrics column of a one-run report
   uint64_t seed = 0;
-  std::filesystem::path log_csv;  // gnclab run's log.csv; empty or missing: listed, not drawn
+  std::filesystem::path log_csv;  // the run's log.ulg or log.csv; empty or missing: listed, not drawn
   std::string metrics_json;       // the run's metrics.json text; may be empty
   std::string status = "completed";  // an id or label of run/outcome.hpp, or "unknown"
   std::string message;            // why the run ended early, if it did
