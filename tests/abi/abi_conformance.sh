@@ -24,6 +24,7 @@ for minor in 1.0 1.1; do
   GNC_PLUGIN_PATH="$work/drop-$minor" "$gnclab" plugins --json >"$work/plugins-$minor.json"
   GNC_PLUGIN_PATH="$work/drop-$minor" "$gnclab" run "$src/tests/abi/fly_example_c.toml" \
     -o "$work/out-$minor" >/dev/null
+  "$gnclab" log export "$work/out-$minor" --csv >/dev/null  # log.csv: the flight-tick table
 done
 
 python3 - "$work" <<'PY'

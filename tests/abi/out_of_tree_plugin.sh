@@ -22,6 +22,7 @@ listing=$("$gnclab" plugins)
 grep -q "^example.hover_pd " <<<"$listing" || { echo "example.hover_pd not listed"; exit 1; }
 grep -q "^gnclab.waypoint " <<<"$listing" || { echo "installed built-ins not listed"; exit 1; }
 "$gnclab" run "$src/tests/abi/fly_example.toml" -o "$work/out"
+"$gnclab" log export "$work/out" --csv >/dev/null  # log.csv: the flight-tick table
 
 # Flown to the end, and held 1 m up: the last logged height within 5 cm of the set point.
 grep -q '"status": "completed"' "$work/out/metrics.json"

@@ -98,8 +98,19 @@ cli_error(usage_seeds_over_the_maximum 2 "^gnclab compare: --seeds: Value 100000
 cli_error(usage_timeout_overflow 2 "^gnclab compare: --timeout: expected seconds > 0 and at most 1e\\+06, got '1e10'" COMMAND compare scenarios/demo/hover_waypoints.toml --timeout 1e10)
 cli_error(usage_duration_infinite 2 "^gnclab firmware sitl: --duration: expected seconds > 0 and at most 3600, got 'inf'" COMMAND firmware sitl scenarios/demo/hover_waypoints.toml --duration inf)
 
+# A file that is not ULog: gnclab log and report name the byte where it goes wrong (the other
+# cases, a cut file, unknown flags or message types, are tests/log's).
+cli_error(log_not_ulog 1 "^gnclab: error: scenarios/demo/hover_waypoints\\.toml: byte 0: not a ULog file"
+          COMMAND log info scenarios/demo/hover_waypoints.toml)
+cli_error(log_missing_file 1 "^gnclab: error: no log 'no_such\\.ulg': give a log\\.ulg file or the folder of a run"
+          COMMAND log export no_such.ulg --csv)
+cli_error(log_export_without_format 2 "say what to export: --csv, --mat or both"
+          COMMAND log export ${t}/not_ulog_run)
+cli_error(report_not_ulog 1 "^gnclab: error: .*not_ulog_run/log\\.ulg: byte 0: not a ULog file"
+          COMMAND report ${t}/not_ulog_run -o "${CMAKE_CURRENT_BINARY_DIR}/out/not_ulog_report.html")
+
 # --help for every command, generated from the same definitions as the parser.
-foreach(cmd run check plugins compare report "bench fit")
+foreach(cmd run check plugins compare report "bench fit" "log info" "log export")
   string(REPLACE " " "_" test_name "${cmd}")
   string(REPLACE " " ";" args "${cmd}")
   add_test(NAME cli.help_${test_name} COMMAND gnclab ${args} --help)
@@ -109,7 +120,7 @@ add_test(NAME cli.version COMMAND gnclab --version)
 set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^gnclab [0-9]+\\.[0-9]+\\.[0-9]+ \\(git [0-9a-f]+(-dirty)?|unknown\\)")
 # --opt=value beside --opt value, and -j beside --jobs.
 add_test(NAME cli.option_equals_form COMMAND sh -c
-  "rm -rf \"$1\" && \"$0\" run scenarios/verification/motors_1_2.toml --output=\"$1\" --no-log && test -s \"$1/metrics.json\" && test ! -e \"$1/log.csv\""
+  "rm -rf \"$1\" && \"$0\" run scenarios/verification/motors_1_2.toml --output=\"$1\" --no-log && test -s \"$1/metrics.json\" && test ! -e \"$1/log.csv\" && test ! -e \"$1/log.ulg\""
   $<TARGET_FILE:gnclab> "${CMAKE_CURRENT_BINARY_DIR}/out/equals_form")
 set_tests_properties(cli.option_equals_form PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
 add_test(NAME cli.compare_short_jobs_option COMMAND sh -c
@@ -119,7 +130,7 @@ set_tests_properties(cli.compare_short_jobs_option PROPERTIES WORKING_DIRECTORY 
 
 # The happy paths: run writes its outputs; plugins lists the built-ins as text and JSON.
 add_test(NAME cli.run_writes_log_and_metrics COMMAND sh -c
-  "rm -rf \"$1\" && \"$0\" run scenarios/verification/motors_1_2.toml -o \"$1\" && test -s \"$1/log.csv\" && grep -q '\"status\": \"completed\"' \"$1/metrics.json\""
+  "rm -rf \"$1\" && \"$0\" run scenarios/verification/motors_1_2.toml -o \"$1\" && test -s \"$1/log.ulg\" && test ! -e \"$1/log.ulg.partial\" && grep -q '\"status\": \"completed\"' \"$1/metrics.json\""
   $<TARGET_FILE:gnclab> "${CMAKE_CURRENT_BINARY_DIR}/out/run")
 set_tests_properties(cli.run_writes_log_and_metrics PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
 add_test(NAME cli.plugins_lists_builtins COMMAND gnclab plugins)

@@ -42,6 +42,15 @@ if summary_json["schema_version"] != 2:
     fail("summary.json: schema_version is not 2")
 for seed, run in zip((1, 2), summary_json["runs"]):
     folder = run["folder"]
+    # log.ulg's CSV export: the wide flight-tick log.csv and one file per topic.
+    subprocess.run([gnclab, "log", "export", folder, "--csv"], check=True, stdout=subprocess.DEVNULL)
+    for topic in ("imu", "ultrasonic", "command"):
+        frame = pandas.read_csv(f"{folder}/log_{topic}_0.csv", float_precision="round_trip")
+        array = numpy.genfromtxt(f"{folder}/log_{topic}_0.csv", delimiter=",", names=True)
+        if list(array.dtype.names) != list(frame.columns) or array.shape[0] != len(frame) or len(frame) < 10:
+            fail(f"{folder}/log_{topic}_0.csv: numpy names {array.dtype.names}, pandas {list(frame.columns)}")
+        if not numpy.array_equal(array["t_s"], frame["t_s"].to_numpy()):
+            fail(f"{folder}/log_{topic}_0.csv: numpy and pandas disagree on t_s")
     log = pandas.read_csv(f"{folder}/log.csv", float_precision="round_trip")
     if set(log["schema_version"]) != {1} or log["t_s"].dtype.kind != "f" or len(log) < 100:
         fail(f"{folder}/log.csv: {len(log)} rows, schema_version {set(log['schema_version'])}")

@@ -36,6 +36,17 @@ def rows(folder):
         return list(csv.DictReader(f))
 
 
+def flight_table(run_folder):
+    """A run's log (log.ulg, or log.ulg.partial when it was stopped) as `gnclab log export --csv`
+    gives its wide flight-tick table: the lines of log.csv."""
+    out = f"{run_folder}/export"
+    r = subprocess.run([GNCLAB, "log", "export", run_folder, "--csv", "-o", out], capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"gnclab log export {run_folder}: exit {r.returncode}\n{r.stderr}")
+    with open(f"{out}/log.csv") as f:
+        return [line for line in f.read().split("\n") if line]
+
+
 def by_variant(folder, variant):
     """The variant's rows without the variant column, in file order."""
     found = [{k: v for k, v in r.items() if k != "variant"} for r in rows(folder) if r["variant"] == variant]
@@ -63,9 +74,9 @@ def metrics_independent_of_jobs_and_other_variants():
     for v in ("a", "b"):
         if by_variant(f"{OUT}/one", v) != by_variant(f"{OUT}/two", v):
             fail(f"variant {v} flew differently alongside other variants or with --jobs 2")
-    with open(f"{OUT}/one/a/seed_2/log.csv", "rb") as f1, open(f"{OUT}/two/a/seed_2/log.csv", "rb") as f2:
-        if f1.read() != f2.read():
-            fail("a/seed_2/log.csv differs between the two compares")
+    # log.ulg's info names the scenario file too: the flights' values must not differ.
+    if flight_table(f"{OUT}/one/a/seed_2") != flight_table(f"{OUT}/two/a/seed_2"):
+        fail("a/seed_2/log.ulg's flight differs between the two compares")
     # metrics.json names its scenario file, which differs; what was flown must not.
     flown = []
     for run in ("one", "two"):
@@ -83,18 +94,18 @@ def file_variants_and_seed_list():
         got = [r["seed"] for r in by_variant(f"{OUT}/run", v)]
         if got != ["4", "7"]:
             fail(f"{v}: seeds {got}, expected 4, 7")
-        if not os.path.isfile(f"{OUT}/run/{v}/seed_7/log.csv"):
-            fail(f"{v}/seed_7/log.csv missing")
+        if not os.path.isfile(f"{OUT}/run/{v}/seed_7/log.ulg"):
+            fail(f"{v}/seed_7/log.ulg missing")
 
 
 def no_log_writes_metrics_only():
-    """--no-log: every run's metrics, the summaries and the report, no log.csv; as run --no-log."""
+    """--no-log: every run's metrics, the summaries and the report, no log.ulg; as run --no-log."""
     folder = f"{OUT}/compare"
     compare(f"{SCENARIOS}/short_hover.toml", "--seeds", "2", "--no-log", "-o", folder)
     for seed in ("1", "2"):
         run = f"{folder}/short_hover/seed_{seed}"
-        if os.path.exists(f"{run}/log.csv") or not os.path.isfile(f"{run}/metrics.json"):
-            fail(f"{run}: a log.csv written, or no metrics.json")
+        if os.path.exists(f"{run}/log.ulg") or not os.path.isfile(f"{run}/metrics.json"):
+            fail(f"{run}: a log.ulg written, or no metrics.json")
     if any(r["outcome"] != "completed" or not r["position_rms_error_m"] for r in rows(folder)):
         fail(f"runs.csv without the metrics: {rows(folder)}")
     if not os.path.isfile(f"{folder}/report.html"):
@@ -106,8 +117,8 @@ def no_log_writes_metrics_only():
                            capture_output=True, text=True)
         if r.returncode != 0:
             fail(f"gnclab run {' '.join(extra)}: exit {r.returncode}\n{r.stdout}\n{r.stderr}")
-        if os.path.exists(f"{alone}/log.csv") != (not extra):
-            fail(f"gnclab run {' '.join(extra)}: log.csv {'missing' if not extra else 'left behind'}")
+        if os.path.exists(f"{alone}/log.ulg") != (not extra):
+            fail(f"gnclab run {' '.join(extra)}: log.ulg {'missing' if not extra else 'left behind'}")
 
 
 def resume_flies_only_what_is_missing():
@@ -149,7 +160,7 @@ def resume_flies_only_what_is_missing():
         fail(f"--resume --seed-list 2,9 did not keep seed 2 of both variants alone:\n{r.stderr}")
     # With --no-log the runs are kept without their logs, as a --no-log compare leaves them.
     r = compare(f"{SCENARIOS}/identical.toml", "--resume", "--no-log", "-o", folder)
-    if "kept 6 of 6 runs" not in r.stderr or any(os.path.exists(f"{folder}/{run}/log.csv") for run in runs):
+    if "kept 6 of 6 runs" not in r.stderr or any(os.path.exists(f"{folder}/{run}/log.ulg") for run in runs):
         fail(f"--resume --no-log: not every run kept, or a log left:\n{r.stderr}")
     # A run without its log is flown again when the scenario logs; another setup keeps nothing.
     r = compare(f"{SCENARIOS}/identical.toml", "--resume", "-o", folder)
@@ -191,15 +202,18 @@ def isolates_segfault_hang_and_nan():
         with open(f"{folder}/{v}/seed_{x['seed']}/metrics.json") as f:
             if json.load(f)["outcome"] != x["outcome"]:
                 fail(f"{v}/seed_{x['seed']}/metrics.json disagrees with runs.csv")
-        if v == "good" and os.path.getsize(f"{folder}/good/seed_{x['seed']}/log.csv") == 0:
+        if v == "good" and os.path.getsize(f"{folder}/good/seed_{x['seed']}/log.ulg") == 0:
             fail("a good run's log is empty")
         if v == "killed" and "SIGKILL" not in message:
             fail(f"the killed run's message does not name the signal: {message}")
         if v == "killed":
             continue  # SIGKILL cannot be caught: its log holds what was written before it
-        # A crashed or stopped run keeps its log up to the moment it misbehaved (t = 1 s).
-        with open(f"{folder}/{v}/seed_{x['seed']}/log.csv") as f:
-            lines = [line for line in f.read().split("\n") if line]
+        # A crashed or stopped run keeps its log up to the moment it misbehaved (t = 1 s): its
+        # log.ulg.partial, complete messages only (the signal handler wrote what was buffered).
+        run = f"{folder}/{v}/seed_{x['seed']}"
+        if v in ("segfault", "hang") and (os.path.exists(f"{run}/log.ulg") or not os.path.isfile(f"{run}/log.ulg.partial")):
+            fail(f"{v} seed {x['seed']}: not a log.ulg.partial alone")
+        lines = flight_table(run)
         last_t = float(lines[-1].split(",")[0]) if len(lines) > 1 else -1.0
         if v in ("segfault", "hang") and not 0.95 <= last_t < 1.0:
             fail(f"{v} seed {x['seed']}: its log ends at t = {last_t} s, not just before 1 s")
@@ -232,9 +246,9 @@ def interrupted_compare_summarises_what_flew():
         folder = f"{OUT}/{case}"
         # An earlier compare's run in the folder, which this one will not fly.
         os.makedirs(f"{folder}/hang/seed_3")
-        with open(f"{folder}/hang/seed_3/log.csv", "w") as f:
+        with open(f"{folder}/hang/seed_3/log.ulg", "w") as f:
             f.write("t_s\n0\n")
-        hanging_log = f"{folder}/hang/seed_1/log.csv"
+        hanging_log = f"{folder}/hang/seed_1/log.ulg.partial"
         p = subprocess.Popen([GNCLAB, "compare", f"{SCENARIOS}/interrupt.toml", "--jobs", "1", "-o", folder],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=group)
         deadline = time.monotonic() + 60
@@ -259,11 +273,10 @@ def interrupted_compare_summarises_what_flew():
             fail(f"{case}: runs.csv outcomes: {outcomes}")
         if "stopped" not in outcomes[("hang", "1")][1] or "not flown" not in outcomes[("hang", "3")][1]:
             fail(f"{case}: the interrupted runs' messages do not say what happened: {outcomes}")
-        with open(hanging_log) as f:
-            last_t = float([line for line in f.read().split("\n") if line][-1].split(",")[0])
+        last_t = float(flight_table(f"{folder}/hang/seed_1")[-1].split(",")[0])
         if not 0.95 <= last_t < 1.0:
             fail(f"{case}: the stopped run's log ends at t = {last_t} s, not just before its hang at 1 s")
-        if os.path.exists(f"{folder}/hang/seed_3/log.csv"):
+        if os.path.exists(f"{folder}/hang/seed_3/log.ulg"):
             fail(f"{case}: a run not flown keeps an earlier compare's log")
         with open(f"{folder}/hang/seed_3/metrics.json") as f:
             if json.load(f)["outcome"] != "interrupted":
@@ -285,13 +298,13 @@ def run_flies_one_compare_run_alone():
                         "-o", f"{OUT}/alone"], capture_output=True, text=True)
     if r.returncode != 0:
         fail(f"gnclab run --variant b --seed 2: exit {r.returncode}\n{r.stdout}\n{r.stderr}")
-    with open(f"{OUT}/compare/b/seed_2/log.csv", "rb") as a, open(f"{OUT}/alone/log.csv", "rb") as b:
+    with open(f"{OUT}/compare/b/seed_2/log.ulg", "rb") as a, open(f"{OUT}/alone/log.ulg", "rb") as b:
         if a.read() != b.read():
-            fail("the log of gnclab run --variant b --seed 2 differs from compare's b/seed_2/log.csv")
+            fail("the log of gnclab run --variant b --seed 2 differs from compare's b/seed_2/log.ulg")
     # The dispersion is drawn: another seed flies another vehicle.
     other = subprocess.run([GNCLAB, "run", f"{SCENARIOS}/identical.toml", "--variant", "b", "--seed", "3",
                             "-o", f"{OUT}/other"], capture_output=True, text=True)
-    with open(f"{OUT}/other/log.csv", "rb") as a, open(f"{OUT}/alone/log.csv", "rb") as b:
+    with open(f"{OUT}/other/log.ulg", "rb") as a, open(f"{OUT}/alone/log.ulg", "rb") as b:
         if other.returncode != 0 or a.read() == b.read():
             fail("seed 3 did not fly, or flew exactly as seed 2")
     # Without --variant, a scenario with variants is refused, naming them.

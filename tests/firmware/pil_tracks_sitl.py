@@ -18,6 +18,7 @@ def fly(gnclab, action, scenario, out, duration):
     sys.stdout.write(result.stdout)
     if result.returncode != 0:
         sys.exit(f"gnclab firmware {action} failed ({result.returncode}):\n{result.stderr}")
+    subprocess.run([gnclab, "log", "export", out, "--csv"], check=True, capture_output=True)
     with open(f"{out}/log.csv", newline="") as f:
         return list(csv.DictReader(f))
 

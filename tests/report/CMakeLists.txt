@@ -13,7 +13,7 @@ function(report_error name code regex)
 endfunction()
 set(f "tests/report/fixtures")
 report_error(error_missing_folder 1 "'tests/report/fixtures/no_such_run' is not a folder" ${f}/no_such_run)
-report_error(error_no_log 1 "no log\\.csv in 'tests/report/fixtures/metrics_only'" ${f}/metrics_only)
+report_error(error_no_log 1 "no log\\.ulg or log\\.csv in 'tests/report/fixtures/metrics_only'" ${f}/metrics_only)
 report_error(error_malformed_csv 1 "malformed_log/log\\.csv:4: 2 values, the header has 3 columns"
              ${f}/malformed_log -o "${out}/malformed.html")
 report_error(error_malformed_metrics 1 "bad_metrics/metrics\\.json: line 3, column 1: syntax error"

@@ -11,6 +11,7 @@ chromium=$(command -v chromium) || { echo "FAIL: chromium not found: run third_p
 rm -rf "$out" && mkdir -p "$out"
 "$gnclab" run scenarios/demo/hover_waypoints.toml -o "$out/run" >"$out/run.txt"
 "$gnclab" report "$out/run" -o "$out/report.html"
+"$gnclab" log export "$out/run" --csv >/dev/null  # log.csv, the flight-tick table, for check_charts.py
 
 # The flags known to work as root on a machine without network or D-Bus, and a new profile
 # for every start.
