@@ -6,7 +6,7 @@
 // Info entries: sys_name "gnclab", ver_sw (version and git revision), scenario/name, /file,
 // /hash (FNV-1a 64 of its text), seed, variant (a compare's, when the run is one), the
 // simulator's settings (sim/...), each plugin (plugin/<slot>/id, /version, /library, /hash:
-// FNV-1a 64 of the library file), each parameter's exact value (param/<slot>/<name>:
+// FNV-1a 64 over the library file's 8-byte words), each parameter's exact value (param/<slot>/<name>:
 // double, string or double array), units per field (unit/<topic>/<field>), for debug topics
 // the slot they belong to (slot/<topic>); at the end run/status, run/end_time_s, run/ticks.
 // Parameters: each real, int or bool plugin parameter as `<slot>/<name>` (float or int32).
