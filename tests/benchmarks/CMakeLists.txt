@@ -6,7 +6,7 @@ target_link_libraries(bench_gnclab PRIVATE gnclab_run gnclab_plugins_lib fmt::fm
 target_include_directories(bench_gnclab PRIVATE "${PROJECT_SOURCE_DIR}/plugins")
 target_compile_definitions(bench_gnclab PRIVATE
   GNCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GNCLAB_BUILTIN_PLUGIN_DIR="${GNCLAB_BUILTIN_PLUGIN_DIR}")
-add_dependencies(bench_gnclab gnc_guidance gnc_controllers gnc_estimators)
+add_dependencies(bench_gnclab gnc_guidance gnc_controllers gnc_estimators gnc_lqr)
 
 # Runs per second of compare's isolated Monte Carlo runs at 1 and 2 jobs:
 #   build/bin/bench_compare [--runs N]

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,6 +23,7 @@
 
 #include "run/plugin_instance.hpp"
 #include "run/simulation.hpp"
+#include "run/ulog_recorder.hpp"
 #include "sim/actuators.hpp"
 #include "sim/dynamics.hpp"
 #include "sim/vehicle.hpp"
@@ -47,21 +49,33 @@ gnc::scenario::Scenario load(const std::string& relative, gnc::plugins::Registry
 struct RunFigures {
   double wall_s;
   uint32_t ticks;
+  uint64_t log_bytes;
 };
 
-RunFigures time_run(const gnc::scenario::Scenario& sc, bool with_log, int repeat) {
+enum class Log { none, csv, ulog };
+
+// The log's file is opened before the clock starts, and written, closed (and for ULog renamed
+// from its partial name) within the timed run, as gnclab run does.
+RunFigures time_run(const gnc::scenario::Scenario& sc, Log log, int repeat) {
   std::vector<double> walls;
   uint32_t ticks = 0;
-  const fs::path log_file = fs::temp_directory_path() / "gnclab_bench_log.csv";
+  uint64_t bytes = 0;
+  const fs::path log_file = fs::temp_directory_path() / (log == Log::ulog ? "gnclab_bench_log.ulg" : "gnclab_bench_log.csv");
   for (int i = 0; i < repeat; ++i) {
-    gnc::run::CsvLog log(log_file);
+    std::optional<gnc::run::CsvLog> csv;
+    std::optional<gnc::run::UlogRecorder> ulog;
+    if (log == Log::csv) csv.emplace(log_file);
+    if (log == Log::ulog) ulog.emplace(log_file, sc.output.log_decimation);
     const auto start = Clock::now();
-    const gnc::run::RunResult r = gnc::run::simulate(sc, with_log ? &log : nullptr);
+    const gnc::run::RunResult r =
+        gnc::run::simulate(sc, gnc::run::RunLogs{csv ? &*csv : nullptr, ulog ? &*ulog : nullptr});
     walls.push_back(seconds_since(start));
     ticks = r.ticks;
+    csv.reset();
+    if (log != Log::none) bytes = fs::file_size(log_file);
   }
   fs::remove(log_file);
-  return {median(walls), ticks};
+  return {median(walls), ticks, bytes};
 }
 
 // A run's log rows kept in memory, to be written again on their own.
@@ -210,27 +224,47 @@ int main(int argc, char** argv) {
   registry.add_folder(GNCLAB_BUILTIN_PLUGIN_DIR);
 
   fmt::print("gnclab benchmark (median of {} runs, one core)\n\n", repeat);
-  fmt::print("{:<56} {:>10} {:>12}\n", "scenario", "wall ms", "x real time");
+  fmt::print("{:<56} {:>10} {:>12} {:>16}\n", "scenario", "wall ms", "x real time", "log MB/sim min");
   double demo_wall_s = 0;
   uint32_t demo_ticks = 0;
   // log_decimation 0: the scenario's own (every tick, as shipped).
-  const struct { const char* file; bool log; uint64_t log_decimation; const char* label; } runs[] = {
-      {"demo/hover_waypoints.toml", true, 0, "hover-and-waypoints demo, 60 s, CSV log on"},
-      {"demo/hover_waypoints.toml", false, 0, "hover-and-waypoints demo, 60 s, no log"},
-      {"fidelity/stage4.toml", true, 0, "noisy sensors, 3 estimators, estimate feedback, log on"},
-      {"fidelity/stage4.toml", false, 0, "noisy sensors, 3 estimators, estimate feedback, no log"},
-      {"representative/sim3_full_lqr_waypoints.toml", true, 0, "Sim 3: full LQR, noisy, 2 KFs, log on"},
-      {"representative/sim3_full_lqr_waypoints.toml", true, 2, "Sim 3, log_decimation = 2 (59.5 Hz log)"},
-      {"representative/sim3_full_lqr_waypoints.toml", true, 10, "Sim 3, log_decimation = 10 (11.9 Hz log)"},
-      {"representative/sim3_full_lqr_waypoints.toml", false, 0, "Sim 3: full LQR, noisy, 2 KFs, no log"},
+  const struct { const char* file; Log log; uint64_t log_decimation; const char* label; } runs[] = {
+      {"demo/hover_waypoints.toml", Log::csv, 0, "hover-and-waypoints demo, 60 s, CSV log on"},
+      {"demo/hover_waypoints.toml", Log::ulog, 0, "hover-and-waypoints demo, 60 s, ULog log on"},
+      {"demo/hover_waypoints.toml", Log::none, 0, "hover-and-waypoints demo, 60 s, no log"},
+      {"fidelity/stage4.toml", Log::csv, 0, "noisy sensors, 3 estimators, estimate feedback, CSV log"},
+      {"fidelity/stage4.toml", Log::ulog, 0, "noisy sensors, 3 estimators, estimate feedback, ULog"},
+      {"fidelity/stage4.toml", Log::none, 0, "noisy sensors, 3 estimators, estimate feedback, no log"},
+      {"representative/sim3_full_lqr_waypoints.toml", Log::ulog, 0, "Sim 3: full LQR, noisy, 2 KFs, ULog log on"},
+      {"representative/sim3_full_lqr_waypoints.toml", Log::csv, 0, "Sim 3: full LQR, noisy, 2 KFs, CSV log on"},
+      {"representative/sim3_full_lqr_waypoints.toml", Log::csv, 2, "Sim 3, CSV, log_decimation = 2 (59.5 Hz log)"},
+      {"representative/sim3_full_lqr_waypoints.toml", Log::csv, 10, "Sim 3, CSV, log_decimation = 10 (11.9 Hz log)"},
+      {"representative/sim3_full_lqr_waypoints.toml", Log::none, 0, "Sim 3: full LQR, noisy, 2 KFs, no log"},
   };
+  // Sim 3 at every tick with each log, for the ratios below (measured in this one run).
+  std::optional<RunFigures> sim3[3];
+  double sim3_duration_s = 0;
   for (const auto& r : runs) {
     if (std::string_view(r.label).find(only) == std::string_view::npos) continue;
     gnc::scenario::Scenario sc = load(r.file, registry);
     if (r.log_decimation) sc.output.log_decimation = r.log_decimation;
     const RunFigures f = time_run(sc, r.log, repeat);
     if (&r == &runs[0]) demo_wall_s = f.wall_s, demo_ticks = f.ticks;
-    fmt::print("{:<56} {:>10.2f} {:>12.0f}\n", r.label, f.wall_s * 1e3, sc.simulation.duration_s / f.wall_s);
+    if (std::string_view(r.file).starts_with("representative/sim3") && r.log_decimation == 0)
+      sim3[int(r.log)] = f, sim3_duration_s = sc.simulation.duration_s;
+    const std::string size =
+        r.log == Log::none ? "" : fmt::format("{:.2f}", f.log_bytes / 1e6 / (sc.simulation.duration_s / 60));
+    fmt::print("{:<56} {:>10.2f} {:>12.0f} {:>16}\n", r.label, f.wall_s * 1e3, sc.simulation.duration_s / f.wall_s, size);
+  }
+  if (sim3[int(Log::none)] && sim3[int(Log::ulog)] && sim3[int(Log::csv)]) {
+    const RunFigures &none = *sim3[int(Log::none)], &ulog = *sim3[int(Log::ulog)], &csv = *sim3[int(Log::csv)];
+    const double minutes = sim3_duration_s / 60;
+    fmt::print("\nSim 3, the log's cost (this run):            x real time  wall vs no log  MB per sim minute\n");
+    fmt::print("  no log                                   {:>10.0f}  {:>13}  {:>17}\n", sim3_duration_s / none.wall_s, "", "");
+    fmt::print("  ULog (log.ulg, the default)              {:>10.0f}  {:>+12.1f} %  {:>17.2f}\n", sim3_duration_s / ulog.wall_s,
+               100 * (ulog.wall_s / none.wall_s - 1), ulog.log_bytes / 1e6 / minutes);
+    fmt::print("  CSV (log.csv)                            {:>10.0f}  {:>+12.1f} %  {:>17.2f}\n", sim3_duration_s / csv.wall_s,
+               100 * (csv.wall_s / none.wall_s - 1), csv.log_bytes / 1e6 / minutes);
   }
   if (constexpr std::string_view label = "the CSV log alone: Sim 3's rows written again";
       label.find(only) != std::string_view::npos) {
