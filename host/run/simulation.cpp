@@ -79,8 +79,8 @@ bool same_bits(const std::array<double, 4>& a, const std::array<double, 4>& b) {
 
 }  // namespace
 
-RunResult simulate(const scenario::Scenario& sc, LogSink* log) {
-  const std::unique_ptr<FlightComputer> computer = make_host_flight_computer(sc);
+RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightTrace* trace) {
+  const std::unique_ptr<FlightComputer> computer = make_host_flight_computer(sc, trace);
   return simulate(sc, log, *computer);
 }
 
@@ -88,8 +88,8 @@ RunResult simulate(const scenario::Scenario& sc, LogSink* log, FlightComputer& c
   return simulate(sc, RunLogs{log, nullptr}, computer);
 }
 
-RunResult simulate(const scenario::Scenario& sc, const RunLogs& logs) {
-  const std::unique_ptr<FlightComputer> computer = make_host_flight_computer(sc);
+RunResult simulate(const scenario::Scenario& sc, const RunLogs& logs, FlightTrace* trace) {
+  const std::unique_ptr<FlightComputer> computer = make_host_flight_computer(sc, trace);
   return simulate(sc, logs, *computer);
 }
 

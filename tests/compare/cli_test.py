@@ -371,6 +371,102 @@ def check_honest_summary(folder):
     return failed
 
 
+def run_names_the_plugin_that_crashed_hung_or_threw():
+    """gnclab run flies in a child process: a controller that crashes, aborts, hangs, is killed or
+    throws at t = 1 s is named (slot, id, call, time) on stderr and in metrics.json, exit 3, and
+    the log keeps the flight up to then. One that throws from init is an init error (exit 1)."""
+    scenario = f"{SCENARIOS}/lost_flight.toml"
+    expected = {  # variant: (outcome, words of the message)
+        "segfault": ("signal", ["controller 'test.segfault_after_1s'", "SIGSEGV", "in its step at t = 1.0"]),
+        "abort": ("signal", ["controller 'test.abort_after_1s'", "SIGABRT", "in its step at t = 1.0"]),
+        "hang": ("timeout", ["controller 'test.hang_after_1s'", "no result after 2 s", "in its step at t = 1.0"]),
+        "killed": ("killed", ["controller 'test.killed_after_1s'", "SIGKILL", "in its step at t = 1.0"]),
+        "throw": ("plugin_failed", ["test.throw_after_1s", "gain schedule index 7 out of range"]),
+    }
+    for variant, (outcome, words) in expected.items():
+        folder = f"{OUT}/{variant}"
+        os.makedirs(folder)
+        with open(f"{folder}/metrics.json", "w") as f:  # an earlier run's, which must not survive
+            json.dump({"outcome": "completed"}, f)
+        r = subprocess.run([GNCLAB, "run", scenario, "--variant", variant, "--seed", "1", "-o", folder],
+                           capture_output=True, text=True)
+        if r.returncode != 3 or "the flight ended early" not in r.stderr:
+            fail(f"{variant}: exit {r.returncode}, expected 3\n{r.stdout}\n{r.stderr}")
+        with open(f"{folder}/metrics.json") as f:
+            metrics = json.load(f)
+        if metrics["outcome"] != outcome:
+            fail(f"{variant}: metrics.json outcome {metrics['outcome']}, expected {outcome}: {metrics}")
+        for w in words:
+            if w not in metrics["message"] or w not in r.stderr:
+                fail(f"{variant}: '{w}' is not in the message\n{metrics['message']}\n{r.stderr}")
+        if not 0.99 <= metrics["end_time_s"] <= 1.01 or metrics["ticks"] < 100:
+            fail(f"{variant}: metrics.json says it ended at t = {metrics['end_time_s']} s after "
+                 f"{metrics['ticks']} ticks, not at 1 s")
+        if variant == "killed":
+            continue  # SIGKILL cannot be caught: its log holds what was written before it
+        # The child's log: log.ulg.partial when the child died (and metrics.json says so),
+        # log.ulg when the flight ended itself (the exception caught: plugin_failed).
+        log = "log.ulg" if variant == "throw" else "log.ulg.partial"
+        if not os.path.isfile(f"{folder}/{log}"):
+            fail(f"{variant}: no {log}: {os.listdir(folder)}")
+        if variant != "throw" and f"{log} holds the flight up to then" not in metrics["message"]:
+            fail(f"{variant}: metrics.json does not say the log keeps the flight: {metrics['message']}")
+        last_t = float(flight_table(folder)[-1].split(",")[0])
+        if not 0.95 <= last_t <= 1.0:
+            fail(f"{variant}: its log ends at t = {last_t} s, not at the fault at 1 s")
+    r = subprocess.run([GNCLAB, "run", scenario, "--variant", "throw_in_init", "--seed", "1", "-o", f"{OUT}/init"],
+                       capture_output=True, text=True)
+    if (r.returncode != 1 or "controller 'test.throw_in_init'" not in r.stderr or
+            "init's table is missing" not in r.stderr):
+        fail(f"throw_in_init: exit {r.returncode}, expected 1 naming the plugin and the exception\n{r.stderr}")
+    # --timeout overrides the scenario's limit.
+    r = subprocess.run([GNCLAB, "run", scenario, "--variant", "hang", "--seed", "1", "--timeout", "1.5",
+                        "-o", f"{OUT}/hang_option"], capture_output=True, text=True)
+    if r.returncode != 3 or "no result after 1.5 s" not in r.stderr:
+        fail(f"hang with --timeout 1.5: exit {r.returncode}\n{r.stderr}")
+
+
+def plugin_messages_are_kept_and_bounded():
+    """A plugin's log messages, every level, reach gnclab run's stderr and metrics.json and each
+    compare run's metrics.json; one that warns every tick is cut to the first 20 and a count."""
+    def check(metrics_file, where):
+        with open(metrics_file) as f:
+            messages = json.load(f)["plugin_messages"]
+        if len(messages) != 21:
+            fail(f"{where}: {len(messages)} plugin messages kept, expected 20 and a count: {messages}")
+        if messages[0] != "info: controller 'test.chatty': trim thrust computed":
+            fail(f"{where}: the info is not kept first: {messages[0]}")
+        if messages[1] != "error: controller 'test.chatty': no gain schedule given: holding trim":
+            fail(f"{where}: the error is not kept as an error: {messages[1]}")
+        if messages[2] != "warning: controller 'test.chatty': still holding trim":
+            fail(f"{where}: the warnings are not kept: {messages[2]}")
+        m = re.fullmatch(r"warning: controller 'test.chatty': (\d+) more messages not shown \(the first 20 are\)",
+                         messages[-1])
+        if not m or int(m.group(1)) < 200:  # a warning per flight tick, 2 s at 119 Hz
+            fail(f"{where}: the last message does not count the rest: {messages[-1]}")
+    r = subprocess.run([GNCLAB, "run", f"{SCENARIOS}/chatty.toml", "--no-log", "-o", f"{OUT}/run"],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"gnclab run chatty: exit {r.returncode}\n{r.stderr}")
+    lines = r.stderr.splitlines()
+    if len(lines) != 21 or not lines[1].startswith("gnclab: error: controller 'test.chatty'"):
+        fail(f"gnclab run's stderr is not the 21 kept messages:\n{r.stderr}")
+    check(f"{OUT}/run/metrics.json", "gnclab run")
+    # With the log on, log.ulg holds the kept messages as ULog logged messages, with their levels.
+    r = subprocess.run([GNCLAB, "run", f"{SCENARIOS}/chatty.toml", "-o", f"{OUT}/logged"], capture_output=True, text=True)
+    info = subprocess.run([GNCLAB, "log", "info", f"{OUT}/logged"], capture_output=True, text=True)
+    if r.returncode != 0 or info.returncode != 0 or "messages: 20\n" not in info.stdout:
+        fail(f"gnclab log info of chatty's log.ulg does not list the 20 kept messages:\n{info.stdout}{info.stderr}")
+    for said in ("info: controller 'test.chatty': trim thrust computed",
+                 "error: controller 'test.chatty': no gain schedule given: holding trim",
+                 "warning: controller 'test.chatty': still holding trim"):
+        if said not in info.stdout:
+            fail(f"chatty's log.ulg lacks '{said}':\n{info.stdout}")
+    compare(f"{SCENARIOS}/chatty.toml", "--no-log", "-o", f"{OUT}/compare")
+    for seed in (1, 2):
+        check(f"{OUT}/compare/chatty/seed_{seed}/metrics.json", f"compare seed {seed}")
+
+
 def shipped_scenarios_run():
     """Each shipped compare with few seeds: it runs, and its summaries are honest about failures.
     The failures themselves are not pinned (the plant changes): the test counts the runs' own."""
