@@ -9,6 +9,7 @@
 // step, each with the input held and with motor lag and drag inside the step.
 #include <algorithm>
 #include <chrono>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -54,28 +55,50 @@ struct RunFigures {
 
 enum class Log { none, csv, ulog };
 
-// The log's file is opened before the clock starts, and written, closed (and for ULog renamed
-// from its partial name) within the timed run, as gnclab run does.
+fs::path bench_log_file(Log log) {
+  return fs::temp_directory_path() / (log == Log::ulog ? "gnclab_bench_log.ulg" : "gnclab_bench_log.csv");
+}
+
+// One timed run. The log's file is opened before the clock starts, and written, closed (and for
+// ULog renamed from its partial name) within the timed run, as gnclab run does.
+RunFigures time_one(const gnc::scenario::Scenario& sc, Log log) {
+  const fs::path log_file = bench_log_file(log);
+  std::optional<gnc::run::CsvLog> csv;
+  std::optional<gnc::run::UlogRecorder> ulog;
+  if (log == Log::csv) csv.emplace(log_file);
+  if (log == Log::ulog) ulog.emplace(log_file, sc.output.log_decimation);
+  const auto start = Clock::now();
+  const gnc::run::RunResult r =
+      gnc::run::simulate(sc, gnc::run::RunLogs{csv ? &*csv : nullptr, ulog ? &*ulog : nullptr});
+  const double wall_s = seconds_since(start);
+  csv.reset();
+  return {wall_s, r.ticks, log == Log::none ? 0 : uint64_t(fs::file_size(log_file))};
+}
+
 RunFigures time_run(const gnc::scenario::Scenario& sc, Log log, int repeat) {
   std::vector<double> walls;
-  uint32_t ticks = 0;
-  uint64_t bytes = 0;
-  const fs::path log_file = fs::temp_directory_path() / (log == Log::ulog ? "gnclab_bench_log.ulg" : "gnclab_bench_log.csv");
+  RunFigures f{};
   for (int i = 0; i < repeat; ++i) {
-    std::optional<gnc::run::CsvLog> csv;
-    std::optional<gnc::run::UlogRecorder> ulog;
-    if (log == Log::csv) csv.emplace(log_file);
-    if (log == Log::ulog) ulog.emplace(log_file, sc.output.log_decimation);
-    const auto start = Clock::now();
-    const gnc::run::RunResult r =
-        gnc::run::simulate(sc, gnc::run::RunLogs{csv ? &*csv : nullptr, ulog ? &*ulog : nullptr});
-    walls.push_back(seconds_since(start));
-    ticks = r.ticks;
-    csv.reset();
-    if (log != Log::none) bytes = fs::file_size(log_file);
+    f = time_one(sc, log);
+    walls.push_back(f.wall_s);
   }
-  fs::remove(log_file);
-  return {median(walls), ticks, bytes};
+  fs::remove(bench_log_file(log));
+  return {median(walls), f.ticks, f.log_bytes};
+}
+
+// No log, ULog and CSV, one run of each in turn, `repeat` rounds: the three see the same drift
+// in the machine's speed (these shared machines change by tens of percent within seconds).
+std::array<RunFigures, 3> time_interleaved(const gnc::scenario::Scenario& sc, int repeat) {
+  std::array<std::vector<double>, 3> walls;
+  std::array<RunFigures, 3> f{};
+  for (int i = 0; i < repeat; ++i)
+    for (Log log : {Log::none, Log::ulog, Log::csv}) {
+      f[int(log)] = time_one(sc, log);
+      walls[int(log)].push_back(f[int(log)].wall_s);
+    }
+  for (Log log : {Log::ulog, Log::csv}) fs::remove(bench_log_file(log));
+  for (int k = 0; k < 3; ++k) f[k].wall_s = median(walls[k]);
+  return f;
 }
 
 // A run's log rows kept in memory, to be written again on their own.
@@ -241,25 +264,22 @@ int main(int argc, char** argv) {
       {"representative/sim3_full_lqr_waypoints.toml", Log::csv, 10, "Sim 3, CSV, log_decimation = 10 (11.9 Hz log)"},
       {"representative/sim3_full_lqr_waypoints.toml", Log::none, 0, "Sim 3: full LQR, noisy, 2 KFs, no log"},
   };
-  // Sim 3 at every tick with each log, for the ratios below (measured in this one run).
-  std::optional<RunFigures> sim3[3];
-  double sim3_duration_s = 0;
   for (const auto& r : runs) {
     if (std::string_view(r.label).find(only) == std::string_view::npos) continue;
     gnc::scenario::Scenario sc = load(r.file, registry);
     if (r.log_decimation) sc.output.log_decimation = r.log_decimation;
     const RunFigures f = time_run(sc, r.log, repeat);
     if (&r == &runs[0]) demo_wall_s = f.wall_s, demo_ticks = f.ticks;
-    if (std::string_view(r.file).starts_with("representative/sim3") && r.log_decimation == 0)
-      sim3[int(r.log)] = f, sim3_duration_s = sc.simulation.duration_s;
     const std::string size =
         r.log == Log::none ? "" : fmt::format("{:.2f}", f.log_bytes / 1e6 / (sc.simulation.duration_s / 60));
     fmt::print("{:<56} {:>10.2f} {:>12.0f} {:>16}\n", r.label, f.wall_s * 1e3, sc.simulation.duration_s / f.wall_s, size);
   }
-  if (sim3[int(Log::none)] && sim3[int(Log::ulog)] && sim3[int(Log::csv)]) {
-    const RunFigures &none = *sim3[int(Log::none)], &ulog = *sim3[int(Log::ulog)], &csv = *sim3[int(Log::csv)];
-    const double minutes = sim3_duration_s / 60;
-    fmt::print("\nSim 3, the log's cost (this run):            x real time  wall vs no log  MB per sim minute\n");
+  if (constexpr std::string_view label = "Sim 3, the log's cost"; label.find(only) != std::string_view::npos) {
+    const gnc::scenario::Scenario sim3 = load("representative/sim3_full_lqr_waypoints.toml", registry);
+    const std::array<RunFigures, 3> f = time_interleaved(sim3, repeat);
+    const RunFigures &none = f[int(Log::none)], &ulog = f[int(Log::ulog)], &csv = f[int(Log::csv)];
+    const double sim3_duration_s = sim3.simulation.duration_s, minutes = sim3_duration_s / 60;
+    fmt::print("\n{} (interleaved runs):      x real time  wall vs no log  MB per sim minute\n", label);
     fmt::print("  no log                                   {:>10.0f}  {:>13}  {:>17}\n", sim3_duration_s / none.wall_s, "", "");
     fmt::print("  ULog (log.ulg, the default)              {:>10.0f}  {:>+12.1f} %  {:>17.2f}\n", sim3_duration_s / ulog.wall_s,
                100 * (ulog.wall_s / none.wall_s - 1), ulog.log_bytes / 1e6 / minutes);
