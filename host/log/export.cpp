@@ -178,12 +178,12 @@ FlightTable flight_table(const Log& log) {
       signals.values.push_back(0);
     }
   }
-  const std::size_t ticks = command.topic.count();
+  // The ticks every flight-tick topic holds: a log cut mid-tick (a run stopped by a signal
+  // between two of a tick's records) ends its table at its last complete tick.
+  std::size_t ticks = command.topic.count();
   for (const Topic* t : {&truth_topic, &estimate.topic, &reference.topic, &motors.topic})
-    if (t->count() < ticks)
-      throw Error(fmt::format("the log's '{}' topic has {} records for {} flight ticks (a log cut short "
-                              "mid-tick, or decimated differently)",
-                              t->name, t->count(), ticks));
+    ticks = std::min(ticks, t->count());
+  for (const Topic* d : debug) ticks = std::min(ticks, d->count());
 
   FlightTable table{run::log_columns(signals), {}};
   std::vector<double> row(table.columns.size());
@@ -216,7 +216,7 @@ FlightTable flight_table(const Log& log) {
       *r++ = command(k, 11);
       for (const Topic* d : debug)
         for (const Field& f : d->fields)
-          if (f.name != "timestamp" && f.name != "t_s") *r++ = k < d->count() ? d->value(k, f) : 0.0;
+          if (f.name != "timestamp" && f.name != "t_s") *r++ = d->value(k, f);
       table.values.insert(table.values.end(), row.begin(), row.end());
     }
   }

@@ -26,8 +26,8 @@ std::vector<std::filesystem::path> export_topic_csvs(const Log& log, const std::
 
 // The wide flight-tick table of a gnclab log: each flight tick's truth, estimate, reference,
 // error, command, motors, the sensors' readings held at the tick, the flags and the debug
-// signals, in the columns of run::log_columns. Throws gnc::Error when the log lacks a topic
-// the table needs (not gnclab's).
+// signals, in the columns of run::log_columns; a log cut short ends at its last complete tick.
+// Throws gnc::Error when the log lacks a topic the table needs (not gnclab's).
 struct FlightTable {
   std::vector<run::Column> columns;
   std::vector<double> values;  // row-major, columns.size() per row

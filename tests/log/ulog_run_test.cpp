@@ -1,5 +1,7 @@
 // A whole run's log.ulg: each topic at its own instants, byte-identical for the same scenario
 // and seed, and its flight-tick export equal, byte for byte, to the CSV log of the same run.
+#include <algorithm>
+#include <cmath>
 #include <doctest/doctest.h>
 #include <fmt/format.h>
 #include <memory>
@@ -162,8 +164,19 @@ TEST_CASE("a run's log.ulg cut at any byte after its definitions opens up to its
   std::size_t data_at = 16;
   while (bytes[data_at + 2] != 'A') data_at += 3 + uint8_t(bytes[data_at]) + 256 * uint8_t(bytes[data_at + 1]);
   std::size_t previous = 0;
+  const gnc::ulog::FlightTable whole_table = gnc::ulog::flight_table(whole);
   for (std::size_t cut = data_at + 3; cut < bytes.size(); cut += 7919) {
     const gnc::ulog::Log log = gnc::ulog::parse(std::string_view(bytes).substr(0, cut), "cut");
+    // Its flight-tick table: the whole log's first rows, up to the last tick all its topics hold.
+    if (log.topic("wind")) {
+      const gnc::ulog::FlightTable table = gnc::ulog::flight_table(log);
+      std::size_t complete = log.topic("command")->count();
+      for (const char* topic : {"truth", "estimate", "reference", "motors", "debug_guidance"})
+        complete = std::min(complete, log.topic(topic)->count());
+      REQUIRE(table.rows() == complete);
+      REQUIRE(std::equal(table.values.begin(), table.values.end(), whole_table.values.begin(),
+                         [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }));
+    }
     CHECK(log.warnings.size() == (log.truncated_at ? 1 : 0));  // none when cut between two messages
     const gnc::ulog::Topic* t = log.topic("truth");
     const std::size_t n = t ? t->count() : 0;
