@@ -76,6 +76,9 @@ template <class Record> struct TopicOf;  // name and fields of each record type 
   F(double, q_rad_s, "rad/s") F(double, r_rad_s, "rad/s") F(uint8_t, on_ground, "")              \
   P(_padding0, 7)
 GNC_ULOG_TOPIC(TruthRecord, "truth", GNC_TRUTH);
+// The same at every step of the integrator ([output] log_truth_every_step): the physics grid
+// and every other clock's instant between (sensors, flight ticks, motor noise).
+GNC_ULOG_TOPIC(StepTruthRecord, "truth_every_step", GNC_TRUTH);
 
 #define GNC_STATE32(F, P)                                                                         \
   GNC_ULOG_TIME(F)                                                                                \

@@ -216,7 +216,11 @@ RunResult simulate(const scenario::Scenario& sc, const RunLogs& logs, FlightComp
     result.message = std::move(message);
   };
 
+  const bool truth_every_step = topics && sc.output.log_truth_every_step;
   while (true) {
+    if (truth_every_step)
+      topics->write(ulog::StepTruthRecord{ulog::timestamp_us(t), t, x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7],
+                                          x[8], x[9], x[10], x[11], uint8_t(on_ground), {}});
     // Process noise: drawn at each instant of its own clock (every step ends at one), held
     // until the next, so the integrator's step does not change the disturbance.
     if (motor_process_noise && motor_noise_clock.due(t)) {

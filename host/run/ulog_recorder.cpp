@@ -107,6 +107,7 @@ void UlogRecorder::begin(const scenario::Scenario& sc, const FlightComputer& com
   define<FlightModeRecord>(1);
   define<FaultRecord>(1);
   define<WindRecord>(decimation_);
+  define<StepTruthRecord>(decimation_);
 
   // One debug topic per plugin instance: its signals are consecutive, named "<slot>.<signal>".
   const SignalTable& table = computer.signals();
@@ -160,6 +161,7 @@ void UlogRecorder::begin(const scenario::Scenario& sc, const FlightComputer& com
   units<UltrasonicRecord>(writer_);
   units<OpticalFlowRecord>(writer_);
   units<WindRecord>(writer_);
+  if (sc.output.log_truth_every_step) units<StepTruthRecord>(writer_);
   plugin_info(writer_, sc.guidance);
   for (const scenario::PluginChoice& n : sc.navigation) plugin_info(writer_, n);
   plugin_info(writer_, sc.controller);
@@ -178,6 +180,7 @@ void UlogRecorder::begin(const scenario::Scenario& sc, const FlightComputer& com
   subscribe<FlightModeRecord>();
   subscribe<FaultRecord>();
   subscribe<WindRecord>();
+  if (sc.output.log_truth_every_step) subscribe<StepTruthRecord>();
   for (std::size_t k = 0; k < debug_.size(); ++k) debug_[k].id = writer_.subscribe(debug_names[k]);
   messages(computer);
 }

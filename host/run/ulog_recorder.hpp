@@ -11,7 +11,8 @@
 // the slot they belong to (slot/<topic>); at the end run/status, run/end_time_s, run/ticks.
 // Parameters: each real, int or bool plugin parameter as `<slot>/<name>` (float or int32).
 // Decimation: every N-th record of each topic, counted per topic from its first; the events
-// (flight_mode, fault) and messages are never decimated.
+// (flight_mode, fault) and messages are never decimated. truth_every_step is subscribed (and
+// written by the simulator) only with [output] log_truth_every_step.
 #pragma once
 
 #include <filesystem>
@@ -74,7 +75,8 @@ class UlogRecorder {
              Channel<ulog::CommandRecord>, Channel<ulog::MotorsRecord>, Channel<ulog::ImuRecord>,
              Channel<ulog::MagnetometerRecord>, Channel<ulog::BarometerRecord>,
              Channel<ulog::UltrasonicRecord>, Channel<ulog::OpticalFlowRecord>,
-             Channel<ulog::FlightModeRecord>, Channel<ulog::FaultRecord>, Channel<ulog::WindRecord>>
+             Channel<ulog::FlightModeRecord>, Channel<ulog::FaultRecord>, Channel<ulog::WindRecord>,
+             Channel<ulog::StepTruthRecord>>
       channels_;
   std::vector<DebugTopic> debug_;
   std::vector<char> debug_record_;  // sized at begin() for the largest debug topic

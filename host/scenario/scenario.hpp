@@ -117,6 +117,8 @@ struct Output {
   // CSV: a row every N-th flight-computer tick (and the last one flown); ULog: every N-th
   // record of each topic (events and messages all)
   uint64_t log_decimation = 1;
+  // ULog: the truth at every integrator step too (topic truth_every_step), not only per tick
+  bool log_truth_every_step = false;
 };
 
 struct Scenario {

@@ -267,11 +267,12 @@ void check_calibration_fits(const Section& top, const Scenario& scenario) {
 }
 
 Output read_output(const Section& section) {
-  section.check_keys({"log", "log_format", "log_decimation"}, "unknown key");
+  section.check_keys({"log", "log_format", "log_decimation", "log_truth_every_step"}, "unknown key");
   Output output;
   output.log = section.boolean("log").value_or(output.log);
   if (auto format = section.choice("log_format", {"ulog", "csv"}))
     output.log_format = *format == "ulog" ? LogFormat::ulog : LogFormat::csv;
+  output.log_truth_every_step = section.boolean("log_truth_every_step").value_or(output.log_truth_every_step);
   output.log_decimation = uint64_t(
       section.integer("log_decimation", Range{1}).value_or(int64_t(output.log_decimation)));
   return output;

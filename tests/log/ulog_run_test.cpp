@@ -238,3 +238,40 @@ TEST_CASE("what plugins say through gnc_host.log becomes ULog logged messages, e
   CHECK(log.messages[2].level == '6');  // info
   CHECK(log.messages[2].text == "guidance 'g': third");
 }
+
+TEST_CASE("[output] log_truth_every_step adds the truth at every integrator step: the physics grid and every tick") {
+  gnc::scenario::Scenario sc = load("demo/hover_waypoints.toml");
+  sc.simulation.duration_s = 5;
+  sc.output.log_truth_every_step = true;
+  const fs::path file = scratch_file("every_step.ulg");
+  {
+    gnc::run::UlogRecorder ulog(file, 1);
+    REQUIRE(gnc::run::simulate(sc, gnc::run::RunLogs{nullptr, &ulog}).status == RunStatus::completed);
+  }
+  const gnc::ulog::Log log = gnc::ulog::read(file);
+  const gnc::ulog::Topic& steps = *log.topic("truth_every_step");
+  const gnc::ulog::Topic& ticks = *log.topic("truth");
+  const gnc::ulog::Field& t_s = *steps.field("t_s");
+  // Every physics instant k / 1000 Hz, 0 to 5 s, is one of its records ...
+  std::size_t k = 0;
+  for (std::size_t r = 0; r < steps.count(); ++r) {
+    if (r) REQUIRE(steps.value(r, t_s) > steps.value(r - 1, t_s));
+    if (std::abs(steps.value(r, t_s) - double(k) / sc.simulation.physics_rate_hz) < 1e-9) ++k;
+  }
+  CHECK(k == 5001);
+  // ... and so is every flight tick's truth, byte for byte.
+  std::size_t found = 0;
+  for (std::size_t r = 0, tick = 0; r < steps.count() && tick < ticks.count(); ++r)
+    if (steps.data.compare(r * steps.record_size, steps.record_size, ticks.data, tick * ticks.record_size,
+                           ticks.record_size) == 0)
+      ++found, ++tick;
+  CHECK(found == ticks.count());
+  CHECK(ticks.count() == 596);  // 5 s at 119 Hz: ticks 0 .. 595
+  // Without the option the topic is defined but not logged.
+  sc.output.log_truth_every_step = false;
+  {
+    gnc::run::UlogRecorder ulog(file, 1);
+    gnc::run::simulate(sc, gnc::run::RunLogs{nullptr, &ulog});
+  }
+  CHECK_FALSE(gnc::ulog::read(file).topic("truth_every_step"));
+}
