@@ -43,6 +43,7 @@ Action add_compare_command(CLI::App& gnclab);
 Action add_report_command(CLI::App& gnclab);
 Action add_firmware_command(CLI::App& gnclab);
 Action add_bench_command(CLI::App& gnclab);
+Action add_log_command(CLI::App& gnclab);
 
 // Validators shared by the commands.
 // A whole number >= 0 (CLI11 alone would read "-1" as 2^64 - 1 for an unsigned option).
@@ -59,6 +60,7 @@ plugins::Registry default_registry();
 struct OneRun {
   scenario::Scenario scenario;
   std::string variant_folder;  // <variant folder>/seed_<n>; empty for a file without [[variant]]
+  std::string variant;         // the [[variant]]'s name; empty likewise
 };
 OneRun select_run(const std::filesystem::path& file, const std::optional<std::string>& variant,
                   std::optional<uint64_t> seed, plugins::Registry& registry);

@@ -17,6 +17,7 @@
 #include "compare/monte_carlo.hpp"
 #include "compare/plan.hpp"
 #include "run/flight_computer.hpp"
+#include "run/log_files.hpp"
 #include "run/outcome.hpp"
 #include "run/run_estimate.hpp"
 #include "run/simulation.hpp"
@@ -30,8 +31,12 @@ namespace fs = std::filesystem;
 
 constexpr const char* run_description = R"(Flies SCENARIO and prints its metrics. Writes into DIR (default: out/<scenario name>, and
 out/<scenario name>/<variant>/seed_<n> for a variant):
-  log.csv        one row per flight-computer tick: time, truth, estimate, reference, command,
-                 motor thrusts, sensor readings, plugin debug signals
+  log.ulg        ([output] log_format = "ulog") ULog: truth, estimate, reference, command,
+                 motors, wind at each flight tick, each sensor at its own sample instants,
+                 flight-mode and fault events, plugin debug signals and messages, the run's
+                 info and parameters (read it with gnclab log info / export)
+  log.csv        ([output] log_format = "csv") one row per flight-computer tick: time, truth,
+                 estimate, reference, command, motor thrusts, sensor readings, debug signals
   metrics.json   the metrics, the run's status and why it ended early (if it did))";
 constexpr const char* run_footer = R"(With --variant and --seed, the very run `gnclab compare` flies for that variant and seed, its
 dispersion draw included (the logs are identical). Without --variant, a scenario with variants
@@ -109,7 +114,8 @@ OneRun select_run(const fs::path& file, const std::optional<std::string>& varian
   }
   const uint64_t seed = plan.monte_carlo.seeds.front();
   return {compare::for_seed(chosen->scenario, plan.monte_carlo.dispersion, seed),
-          has_variants ? fs::path(chosen->folder) / fmt::format("seed_{}", seed) : fs::path()};
+          has_variants ? fs::path(chosen->folder) / fmt::format("seed_{}", seed) : fs::path(),
+          has_variants ? chosen->name : std::string()};
 }
 
 namespace {
@@ -165,17 +171,19 @@ int run(const RunArgs& a) {
                             out_dir.string(), ec ? ec.message() : "not a folder"));
   const FolderLock lock(out_dir);  // one writer per folder
   // Nothing from an earlier run stays beside this one's outputs.
-  fs::remove(out_dir / "metrics.json", ec);
-  fs::remove(out_dir / "log.csv", ec);
+  for (const char* name : {"metrics.json", "log.csv", "log.ulg", "log.ulg.partial"}) fs::remove(out_dir / name, ec);
 
   // The flight runs in a child process, as each of compare's runs does: a plugin that crashes,
   // aborts or hangs ends that process, and this one names it and still writes metrics.json.
+  // The child writes the log (log.ulg.partial until it ends, then log.ulg); a child that dies
+  // leaves log.ulg.partial, every complete message in it.
   const compare::Shared<run::FlightTrace> trace;
   auto fly = [&](std::size_t) -> std::string {
-    std::unique_ptr<run::CsvLog> log;
-    if (sc.output.log && !a.no_log) log = std::make_unique<run::CsvLog>(out_dir / "log.csv");
-    const run::RunResult result = run::simulate(sc, log.get(), trace.get());
-    log.reset();
+    run::RunResult result;
+    {
+      const run::RunLogFiles logs(sc, out_dir, sc.output.log && !a.no_log, one.variant);
+      result = run::simulate(sc, logs.logs(), trace.get());
+    }
     for (const std::string& m : result.plugin_warnings) fmt::print(stderr, "gnclab: {}\n", m);
     write_metrics_json(out_dir / "metrics.json", sc, result, "simulator");
     fmt::print("{}{}: {} after {:.3f} s ({} flight ticks)\n", sc.name,
@@ -221,7 +229,13 @@ int run(const RunArgs& a) {
       how = fmt::format("exited with code {} (a plugin called exit?)", exit.code);
       break;
   }
-  const std::string message = describe_lost_flight(sc, *trace, how);
+  // The log the child left: what it flew up to then (none when the log is off, or a child
+  // killed before its first write).
+  std::string log_kept;
+  for (const char* name : {"log.ulg.partial", "log.ulg", "log.csv"})
+    if (log_kept.empty() && sc.output.log && !a.no_log && fs::exists(out_dir / name))
+      log_kept = fmt::format("; {} holds the flight up to then", name);
+  const std::string message = describe_lost_flight(sc, *trace, how) + log_kept;
   const json::Json doc = {{"schema_version", run::metrics_schema_version},
                           {"flown_by", "simulator"},
                           {"scenario", sc.file.string()},
@@ -235,9 +249,7 @@ int run(const RunArgs& a) {
                           {"plugin_messages", json::Json::array()},
                           {"metrics", json::Json::object()}};
   write_text_file(out_dir / "metrics.json", json::dump(doc));
-  const bool logged = sc.output.log && !a.no_log && fs::exists(out_dir / "log.csv");
-  fmt::print(stderr, "gnclab: the flight ended early: {}{}\nwrote {}\n", message,
-             logged ? "; log.csv holds the flight up to then" : "", out_dir.string());
+  fmt::print(stderr, "gnclab: the flight ended early: {}\nwrote {}\n", message, out_dir.string());
   if (outcome == run::Outcome::interrupted) return 128 + interrupt.signal();  // as the shell reports it
   return exit_codes::run_stopped;
 }
@@ -326,7 +338,7 @@ Action add_run_command(CLI::App& gnclab) {
   cmd->add_option("--seed", a->seed, "fly seed N instead of simulation.seed (or the first [monte_carlo] seed)")
       ->type_name("N")
       ->check(non_negative_integer);
-  cmd->add_flag("--no-log", a->no_log, "no log.csv (as [output] log = false): metrics only");
+  cmd->add_flag("--no-log", a->no_log, "no log (as [output] log = false): metrics only");
   cmd->add_option("--timeout", a->timeout_s,
                   "seconds of wall time after which the flight is stopped as hung (default: "
                   "[simulation] wall_time_limit_s, else none)")

@@ -511,7 +511,8 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
         if (r[4]) {
           if (r[5]) link("report.html", "report");
           link("metrics.json", "metrics");
-          link("log.csv", "log");
+          const log = r[fixed + runs.metrics.length];
+          if (log) link(log, "log");
         }
         return tr;
       }));

@@ -61,6 +61,7 @@ class HostFlightComputer final : public FlightComputer {
   }
 
   flight::TickResult step(const flight::TickInput& in, flight::TickOutput& out) override {
+    now_s_ = in.time_s;
     trace_->time_s = in.time_s;
     trace_->ticks = in.tick + 1;
     try {
@@ -73,6 +74,20 @@ class HostFlightComputer final : public FlightComputer {
       instances_[std::size_t(index)]->record_failure(describe_escaped_exception(std::current_exception()));
       return {flight::Fault::plugin_failed, &instances_[std::size_t(index)]->slot()};
     }
+  }
+
+  std::size_t message_count() const override {
+    std::size_t n = 0;
+    for (const auto& i : instances_) n += i->messages().size();
+    return n;
+  }
+  std::vector<PluginMessage> messages() const override {
+    std::vector<PluginMessage> out;
+    for (const auto& i : instances_) {
+      const std::string who = fmt::format("{} '{}'", i->choice().slot, i->slot().descriptor->id);
+      for (const PluginInstance::Message& m : i->messages()) out.push_back({m.level, m.time_s, who, m.text});
+    }
+    return out;
   }
 
   std::string describe_fault(const flight::TickResult& fault) const override {
@@ -115,10 +130,12 @@ class HostFlightComputer final : public FlightComputer {
   void add(const scenario::PluginChoice& choice) {
     trace_->call.enter(int32_t(instances_.size()), flight::CallTrace::init);
     instances_.push_back(std::make_unique<PluginInstance>(choice, vehicle_, signals_, mission_));
+    instances_.back()->set_clock(&now_s_);
     trace_->call.leave();  // not reached when init fails: the error names the plugin itself
   }
 
   gnc_vehicle vehicle_;
+  float now_s_ = 0;  // the tick being stepped: the time plugin messages are said at
   FlightTrace own_trace_;
   FlightTrace* trace_;
   SignalTable signals_;

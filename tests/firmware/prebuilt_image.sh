@@ -14,7 +14,7 @@ sitl=$?
 [ "$host" = "$sitl" ] || { cat "$out/sitl.txt"; fail "exit codes differ: run $host, sitl --image $sitl"; }
 grep -q "building" "$out/sitl.txt" && fail "--image built an image"
 [ ! -e "$out/sitl/image" ] || fail "--image made an image folder"
-cmp "$out/host/log.csv" "$out/sitl/log.csv" || fail "the prebuilt image's log differs from gnclab run's"
+cmp "$out/host/log.ulg" "$out/sitl/log.ulg" || fail "the prebuilt image's log differs from gnclab run's"
 python3 - "$out/host/metrics.json" "$out/sitl/metrics.json" <<'PY' || exit 1
 import json, sys
 host, sitl = (json.load(open(f)) for f in sys.argv[1:])

@@ -16,6 +16,7 @@ command -v node >/dev/null || fail "node not found: run third_party/setup.sh"
 rm -rf "$out" && mkdir -p "$out"
 "$gnclab" run scenarios/demo/hover_waypoints.toml -o "$out/run" >"$out/run.txt"
 "$gnclab" report "$out/run" -o "$out/report.html" >/dev/null
+"$gnclab" log export "$out/run" --csv >/dev/null  # log.csv, the flight-tick table the checks read
 # A compare over seeds with a diverging variant (exit 3: some runs did not complete).
 "$gnclab" compare scenarios/compare/attitude_filter_gains.toml --seeds 3 -o "$out/compare" >"$out/compare.txt" 2>&1 ||
   [ $? -eq 3 ] || fail "the compare failed: $(tail -3 "$out/compare.txt")"
@@ -28,6 +29,7 @@ rm -rf "$out" && mkdir -p "$out"
 "$gnclab" run scenarios/faults/faulty_esc_free_flight.toml -o "$out/faults" >"$out/faults.txt" 2>&1 ||
   [ $? -eq 3 ] || fail "the faulty-ESC flight failed: $(tail -3 "$out/faults.txt")"
 "$gnclab" report "$out/faults" >/dev/null || fail "the faulty-ESC flight's report failed"
+"$gnclab" log export "$out/faults" --csv >/dev/null
 # Two run folders overlaid: seed 1 of two variants above; both folders are named seed_1, so
 # each group is named with its parent folder too.
 a="$out/compare/omega_c_0.2/seed_1" b="$out/compare/omega_c_0.5/seed_1"

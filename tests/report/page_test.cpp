@@ -261,13 +261,14 @@ TEST_CASE("report: a compare's page holds every run for the runs table and each 
   write_report({"compare", "Hover", "", runs, {}}, dir / "report.html");
   const std::string html = read_text(dir / "report.html");
   // Every run: variant index, seed, outcome, end time, its folder from the report's, own report,
-  // message, mission completed, then the headline figures (mission_time, position_rms_error).
+  // message, mission completed, the headline figures (mission_time, position_rms_error), then
+  // the log file the run has.
   CHECK(contains(html, "\"runs\":{\"variants\":[\"pid\",\"lqr\"],\"metrics\":[{\"name\":\"mission_time\",\"unit\":\"s\"},"
                        "{\"name\":\"position_rms_error\",\"unit\":\"m\"}]"));
-  CHECK(contains(html, "[0,1,\"completed\",2,\"pid/seed_1\",true,\"\",true,12.5,0.1]"));
-  CHECK(contains(html, "[0,2,\"completed\",2,\"pid/seed_2\",false,\"\",false,\"never\",0.2]"));
+  CHECK(contains(html, "[0,1,\"completed\",2,\"pid/seed_1\",true,\"\",true,12.5,0.1,\"log.csv\"]"));
+  CHECK(contains(html, "[0,2,\"completed\",2,\"pid/seed_2\",false,\"\",false,\"never\",0.2,\"log.csv\"]"));
   // Figures at 6 significant digits for display: 0.2 * 3 is 0.6000000000000001 in metrics.json.
-  CHECK(contains(html, "[1,3,\"crashed\",1.25,\"lqr/seed_3\",false,\"hit the ground\",true,12.5,0.6]"));
+  CHECK(contains(html, "[1,3,\"crashed\",1.25,\"lqr/seed_3\",false,\"hit the ground\",true,12.5,0.6,\"log.csv\"]"));
   // The CDFs over all of a variant's runs, from the completed ones: lqr's crashed run never
   // reaches its CDF (2 of 3); a mission never completed is no time (pid: 2 of 3).
   CHECK(contains(html, "\"cdfs\":[{\"name\":\"mission_time\",\"unit\":\"s\",\"variants\":[{\"variant\":\"pid\","
