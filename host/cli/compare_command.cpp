@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <set>
+#include <map>
 #include <optional>
 #include <thread>
 
@@ -27,7 +29,7 @@ variant (named by its name), or, when it has [[variant]] tables, one variant per
 scenario's [monte_carlo] gives the seeds and the dispersions drawn per seed; every variant gets
 the same draw for a seed (format: scenarios/README.md, "Compare").)";
 
-constexpr const char* compare_footer = R"(Writes into DIR: <variant>/seed_<n>/ (log.csv, metrics.json) for every run, runs.csv (one row
+constexpr const char* compare_footer = R"(Writes into DIR: <variant>/seed_<n>/ (log.ulg, metrics.json) for every run, runs.csv (one row
 per run), summary.csv, summary.json and summary.md (schemas: host/compare/README.md), and
 report.html (every variant's plots overlaid; Monte Carlo as each variant's median, its 10-90 %
 band and up to 50 runs' own traces, and the CDFs of the headline metrics; a runs table linking
@@ -65,6 +67,7 @@ struct CompareArgs {
   std::vector<uint64_t> seed_list;
   std::optional<double> timeout_s;  // else the variants' longest wall_time_limit_s, else 120
   bool no_log = false;
+  compare::KeepLogs keep_logs = compare::KeepLogs::all;
   bool resume = false;
 
   std::optional<std::vector<uint64_t>> seeds() const {
@@ -116,7 +119,8 @@ int compare(CompareArgs a) {
   plugins::Registry registry = default_registry();
   // Everything is loaded and validated before the first run is forked.
   compare::Plan plan = compare::load_plan(a.scenarios, a.seeds(), registry);
-  if (a.no_log)
+  plan.keep_logs = a.no_log ? compare::KeepLogs::none : a.keep_logs;
+  if (plan.keep_logs == compare::KeepLogs::none)
     for (compare::Variant& v : plan.variants) v.scenario.output.log = false;
 
   std::error_code ec;
@@ -129,6 +133,18 @@ int compare(CompareArgs a) {
   // a compare killed part-way never leaves them beside new runs.
   for (const char* table : {"runs.csv", "summary.csv", "summary.json", "summary.md", "report.html"})
     fs::remove(a.output / table, ec);
+  // Each scenario file as read, once, in DIR/scenarios/: what gnclab report shows of a run
+  // (never a path its metrics.json names). Two files of one name would be one copy: neither.
+  std::map<std::string, std::string> copies;
+  std::set<std::string> clashing;
+  for (const compare::Variant& v : plan.variants) {
+    const std::string name = v.scenario.file.filename().string();
+    const auto [it, added] = copies.emplace(name, v.file_text);
+    if (!added && it->second != v.file_text) clashing.insert(name);
+  }
+  fs::create_directories(a.output / "scenarios", ec);
+  for (const auto& [name, text] : copies)
+    if (!clashing.count(name)) write_text_file(a.output / "scenarios" / name, text);
 
   const std::size_t total = plan.variants.size() * plan.monte_carlo.seeds.size();
   fmt::print(stderr, "compare: {} variants x {} seeds = {} runs, {} at a time, into {}\n",
@@ -203,6 +219,13 @@ Action add_compare_command(CLI::App& gnclab) {
   cmd->add_flag("--no-log", a->no_log,
                 "no run writes its log.csv (as [output] log = false in every scenario): a large Monte "
                 "Carlo's metrics without ~7 MB of log per minute flown");
+  cmd->add_option("--keep-logs", a->keep_logs,
+                  "which runs keep their log: all (default), failed (only the runs that did not complete: a "
+                  "large campaign's logs to look at), none (as --no-log)")
+      ->type_name("all|failed|none")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, compare::KeepLogs>{
+          {"all", compare::KeepLogs::all}, {"failed", compare::KeepLogs::failed}, {"none", compare::KeepLogs::none}}))
+      ->excludes("--no-log");
   cmd->add_flag("--resume", a->resume,
                 "keep the runs an earlier compare into DIR flew with exactly this setup (same gnclab, "
                 "scenario text, plugin libraries, dispersion and seed: the fingerprint in each "

@@ -6,6 +6,7 @@
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
+#include "common/text_file.hpp"
 #include "firmware/board_computer.hpp"
 #include "firmware/image_build.hpp"
 #include "run/log_files.hpp"
@@ -84,6 +85,7 @@ int fly(const FirmwareArgs& a, const OneRun& one) {
   fs::create_directories(out, ec);
   if (ec) throw Error(fmt::format("cannot create the output folder '{}': {}; choose another with -o", out.string(), ec.message()));
   fs::remove(out / "metrics.json", ec);  // never an earlier flight's beside this one's log
+  write_text_file(out / "scenario.toml", sc.text);  // what gnclab report shows
   const firmware::BuiltImage image = a.image ? firmware::prebuilt_image(sc, board_kind, *a.image)
                                              : build_with_progress(sc, board_kind, out / "image");
   const std::unique_ptr<firmware::BoardComputer> board = firmware::start_board(sc, image, out);

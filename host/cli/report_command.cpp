@@ -69,9 +69,16 @@ FolderRun read_run_folder(const fs::path& run_dir) {
     run.message = m.message;
     run.end_time_s = m.end_time_s;
     out.scenario_name = m.name;
-    // The path is as gnclab run was given it: found when run from the same folder.
-    if (!m.scenario_file.empty() && fs::is_regular_file(m.scenario_file, ec))
-      out.scenario_text = read_text(m.scenario_file);
+    // Only the copy the run recorded beside its outputs, never the path metrics.json names (a
+    // metrics.json could name any file on the machine): scenario.toml in the run's folder, or
+    // the compare's copy of the run's scenario file two folders up (<compare>/scenarios/).
+    const fs::path compare_copy = folder / ".." / ".." / "scenarios" / fs::path(m.scenario_file).filename();
+    for (const fs::path& copy : {folder / "scenario.toml", compare_copy})
+      if (!fs::path(m.scenario_file).filename().empty() && fs::is_regular_file(copy, ec) &&
+          !fs::is_symlink(copy, ec)) {
+        out.scenario_text = read_text(copy);
+        break;
+      }
   }
   return out;
 }

@@ -170,6 +170,8 @@ int run(const RunArgs& a) {
     throw Error(fmt::format("cannot create the output folder '{}': {}; choose another with -o",
                             out_dir.string(), ec ? ec.message() : "not a folder"));
   const FolderLock lock(out_dir);  // one writer per folder
+  // The scenario as flown, beside its outputs: what gnclab report shows (never a path it names).
+  write_text_file(out_dir / "scenario.toml", sc.text);
   // Nothing from an earlier run stays beside this one's outputs.
   for (const char* name : {"metrics.json", "log.csv", "log.ulg", "log.ulg.partial"}) fs::remove(out_dir / name, ec);
 

@@ -21,9 +21,14 @@ struct Variant {
   std::string file_text;         // its scenario file's text, as read (the run fingerprint)
 };
 
+// Which runs keep their log (compare --keep-logs): every run's, only those that did not
+// complete (the ones to look at in a large campaign), or none (no log is written at all).
+enum class KeepLogs { all, failed, none };
+
 struct Plan {
   std::vector<Variant> variants;  // in the order given
   MonteCarlo monte_carlo;
+  KeepLogs keep_logs = KeepLogs::all;
 };
 
 // Loads each file: a file with [[variant]] tables gives one variant per table (its `name` and

@@ -12,6 +12,7 @@
 #include "common/error.hpp"
 #include "common/json.hpp"
 #include "common/text_file.hpp"
+#include "common/content_hash.hpp"
 #include "compare/fingerprint.hpp"
 #include "run/log_files.hpp"
 
@@ -35,15 +36,56 @@ bool parse_number(std::string_view text, T& value) {
   return error == std::errc{} && end == text.data() + text.size();
 }
 
+// The run's log as metrics.json records it, so that --resume keeps a run only with the very
+// log it wrote: {"file", "bytes", "hash"} (common/content_hash.hpp), or null without a log.
+json::Json log_record(const fs::path& log) {
+  const std::optional<std::string> bytes = read_text_file(log);
+  if (!bytes) return nullptr;
+  return {{"file", log.filename().string()},
+          {"bytes", bytes->size()},
+          {"hash", fmt::format("{:016x}", content_hash(*bytes))}};
+}
+
+// The checksum metrics.json ends with: of its text without that member, so that --resume
+// refuses a hand-edited or half-written file.
+std::string integrity_of(const json::Json& doc_without_integrity) {
+  return fmt::format("{:016x}", content_hash(json::dump(doc_without_integrity)));
+}
+
+fs::path log_file(const fs::path& folder, const scenario::Output& output) {
+  return folder / (output.log_format == scenario::LogFormat::ulog ? "log.ulg" : "log.csv");
+}
+
+RunOutcome run_as_recorded(const RunOutcome& run, Outcome outcome) {
+  RunOutcome copy = run;
+  copy.outcome = outcome;
+  return copy;
+}
+
+// Whether the plan keeps the log of a run that ended so (--keep-logs), when its scenario logs.
+bool keeps_log(const Plan& plan, Outcome outcome) {
+  return plan.keep_logs == KeepLogs::all || (plan.keep_logs == KeepLogs::failed && outcome != Outcome::completed);
+}
+
+// metrics.json's "log": the log's record, {"dropped": "--keep-logs failed"} for one removed by
+// the plan, null for a run without one.
+json::Json log_json(const Plan& plan, const RunOutcome& run, bool has_result) {
+  const scenario::Output& output = plan.variants[run.variant].scenario.output;
+  if (!has_result || !output.log) return nullptr;
+  if (!keeps_log(plan, run.outcome)) return {{"dropped", "--keep-logs failed"}};
+  return log_record(log_file(run.folder, output));
+}
+
 // metrics.json of one run: the fields of `gnclab run`'s metrics.json plus the variant, the
-// outcome and the seed's draw. `result` is null for a run that gave no result.
+// outcome, the seed's draw, the log's record and the file's checksum. `result` is null for a
+// run that gave no result.
 void write_metrics_json(const fs::path& file, const Plan& plan, const RunOutcome& run,
                         const run::RunResult* result) {
   const Variant& v = plan.variants[run.variant];
   json::Json draw_json = json::Json::object();
   for (const auto& [name, value] : draw_values(plan.monte_carlo.dispersion, draw(plan.monte_carlo.dispersion, run.seed)))
     draw_json[name] = json::number(value);
-  const json::Json doc = {
+  json::Json doc = {
       {"schema_version", run::metrics_schema_version},
       {"variant", v.name},
       {"scenario", v.scenario.file.string()},
@@ -57,8 +99,11 @@ void write_metrics_json(const fs::path& file, const Plan& plan, const RunOutcome
       {"ticks", run.ticks},
       {"draw", std::move(draw_json)},
       {"plugin_messages", result ? json::Json(result->plugin_warnings) : json::Json::array()},
+      {"log", log_json(plan, run, result != nullptr)},
       {"metrics", run::figures_json(run.figures)}};
-  write_text_file(file, json::dump(doc));
+  json::Json with_integrity = doc;
+  with_integrity["integrity"] = integrity_of(doc);
+  write_text_file(file, json::dump(with_integrity));
 }
 
 Outcome from_status(run::RunStatus status) {
@@ -93,6 +138,9 @@ std::string fly(const Plan& plan, RunOutcome run) {
   run.ticks = result.ticks;
   run.figures = run::figures(result.metrics);
   run.outcome = from_status(result.status);
+  // --keep-logs failed: a completed run's log goes once its metrics are taken.
+  if (plan.keep_logs == KeepLogs::failed && run.outcome == Outcome::completed && sc.output.log)
+    fs::remove(log_file(run.folder, sc.output), error);
   write_metrics_json(run.folder / "metrics.json", plan, run, &result);
   return encode_result(result);
 }
@@ -226,6 +274,12 @@ bool keep_earlier(const Plan& plan, RunOutcome& run) {
     return false;  // cut short (a killed compare): fly it again
   }
   if (!doc.is_object()) return false;
+  // Kept only as written: a hand-edited metric, or a file of an older gnclab, is flown again.
+  const auto integrity = doc.find("integrity");
+  if (integrity == doc.end() || !integrity->is_string()) return false;
+  const std::string recorded = integrity->get<std::string>();
+  doc.erase("integrity");
+  if (integrity_of(doc) != recorded) return false;
   const auto string_of = [&](const char* key) -> std::optional<std::string> {
     const auto it = doc.find(key);
     return it != doc.end() && it->is_string() ? std::optional(it->get<std::string>()) : std::nullopt;
@@ -249,11 +303,11 @@ bool keep_earlier(const Plan& plan, RunOutcome& run) {
   if (!simulated) return false;
   std::error_code error;
   const scenario::Output& output = plan.variants[run.variant].scenario.output;
-  const fs::path log = run.folder / (output.log_format == scenario::LogFormat::ulog ? "log.ulg" : "log.csv");
-  if (output.log) {
-    const auto size = fs::file_size(log, error);
-    if (error || size == 0) return false;  // an empty log: cut off before it was written
-  }
+  const fs::path log = log_file(run.folder, output);
+  // The very log the run wrote: a log cut short or changed since is flown again.
+  // A log the plan drops is not needed (and one it would keep is: fly it again to get it).
+  if (output.log && (!doc.contains("log") || doc["log"] != log_json(plan, run_as_recorded(run, *simulated), true)))
+    return false;
   if (!output.log) fs::remove(log, error);  // --no-log now
   run.outcome = *simulated;
   run.message = one_line(*message);  // as a fresh run's message reaches the parent

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fmt/format.h>
 
+#include "common/content_hash.hpp"
 #include "common/text_file.hpp"
 #include "common/version.hpp"
 #include "sim/random.hpp"
@@ -38,20 +39,6 @@ void UlogRecorder::subscribe() {
 
 namespace {
 
-// A library file's fingerprint: FNV-1a 64 over its little-endian 8-byte words, then its last
-// bytes one by one; 8 times fewer steps than byte-wise FNV over a 600 KB plugin, and as stable.
-uint64_t file_hash(std::string_view bytes) {
-  uint64_t hash = 0xcbf29ce484222325ULL;
-  std::size_t at = 0;
-  for (; at + 8 <= bytes.size(); at += 8) {
-    uint64_t word;
-    std::memcpy(&word, bytes.data() + at, 8);
-    hash = (hash ^ word) * 0x100000001b3ULL;
-  }
-  for (; at < bytes.size(); ++at) hash = (hash ^ uint8_t(bytes[at])) * 0x100000001b3ULL;
-  return hash;
-}
-
 const char* model_name(sim::Model m) { return m == sim::Model::linear ? "linear" : "nonlinear"; }
 
 template <class Record>
@@ -68,7 +55,7 @@ void plugin_info(ulog::Writer& w, const scenario::PluginChoice& c) {
   w.info(fmt::format("plugin/{}/version", slot), std::string_view(d.version));
   w.info(fmt::format("plugin/{}/library", slot), c.plugin->file.string());
   if (const std::optional<std::string> library = read_text_file(c.plugin->file))
-    w.info(fmt::format("plugin/{}/hash", slot), fmt::format("{:016x}", file_hash(*library)));
+    w.info(fmt::format("plugin/{}/hash", slot), fmt::format("{:016x}", content_hash(*library)));
   for (uint32_t i = 0; i < d.param_count && i < c.params.size(); ++i) {
     const gnc_param_spec& spec = d.params[i];
     const scenario::ParamValue& v = c.params[i];

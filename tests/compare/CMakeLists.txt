@@ -22,7 +22,8 @@ foreach(case identical_seeds_give_identical_metrics metrics_independent_of_jobs_
     file_variants_and_seed_list isolates_segfault_hang_and_nan interrupted_compare_summarises_what_flew
     shipped_scenarios_run run_flies_one_compare_run_alone no_log_writes_metrics_only
     resume_flies_only_what_is_missing run_names_the_plugin_that_crashed_hung_or_threw
-    plugin_messages_are_kept_and_bounded one_compare_per_folder own_reports_for_traced_and_first_failed_runs)
+    plugin_messages_are_kept_and_bounded one_compare_per_folder own_reports_for_traced_and_first_failed_runs
+    keep_logs_of_failed_runs_only)
   add_test(NAME compare.${case} COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py" ${case}
            WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
   set_tests_properties(compare.${case} PROPERTIES ENVIRONMENT
@@ -49,6 +50,8 @@ compare_error(output_folder_not_writable 1 "cannot create the output folder '/pr
 compare_error(duplicate_variant_names 1 "two variants are named 'a'" COMMAND ${s}/identical.toml ${s}/identical.toml -o ${o})
 compare_error(missing_scenario 2 "gnclab compare: missing SCENARIO" COMMAND -o ${o})
 compare_error(timeout_not_a_number 2 "^gnclab compare: --timeout: " COMMAND ${s}/identical.toml --timeout soon -o ${o})
+compare_error(keep_logs_unknown 2 "^gnclab compare: --keep-logs: " COMMAND ${s}/identical.toml --keep-logs some -o ${o})
+compare_error(keep_logs_and_no_log 2 "^gnclab compare: --no-log excludes --keep-logs" COMMAND ${s}/identical.toml --keep-logs failed --no-log -o ${o})
 compare_error(unknown_option 2 "unknown option '--fast'" COMMAND ${s}/identical.toml --fast)
 add_test(NAME compare.help COMMAND gnclab compare --help)
 set_tests_properties(compare.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab compare")

@@ -153,6 +153,24 @@ def resume_flies_only_what_is_missing():
         fail("runs.csv or the summaries differ after --resume")
     if flown() != {"a/seed_1", "b/seed_2"}:
         fail(f"--resume flew {sorted(flown())}, expected a/seed_1 and b/seed_2")
+    # A log cut short, or a metric edited by hand, is flown again (metrics.json records the log's
+    # size and hash, and ends with its own checksum).
+    mark_runs()
+    log = f"{folder}/a/seed_2/log.ulg"
+    with open(log, "r+b") as f:
+        f.truncate(os.path.getsize(log) - 1)
+    with open(f"{folder}/b/seed_3/metrics.json") as f:
+        text = f.read()
+    edited = re.sub(r'("position_rms_error": \{\s*"value": )[-0-9.e]+', r'\g<1>0.001', text)
+    if edited == text:
+        fail("the test could not edit b/seed_3's position_rms_error")
+    with open(f"{folder}/b/seed_3/metrics.json", "w") as f:
+        f.write(edited)
+    r = compare(f"{SCENARIOS}/identical.toml", "--resume", "-o", folder)
+    if "kept 4 of 6 runs" not in r.stderr or flown() != {"a/seed_2", "b/seed_3"}:
+        fail(f"--resume kept a truncated log or an edited metric: flew {sorted(flown())}\n{r.stderr}")
+    if outputs() != before:
+        fail("runs.csv or the summaries differ after --resume flew the damaged runs again")
     # Other seeds are flown, seed 2 of both variants kept.
     mark_runs()
     r = compare(f"{SCENARIOS}/identical.toml", "--resume", "--seed-list", "2,9", "-o", folder)
@@ -555,6 +573,27 @@ def one_compare_per_folder():
         fail(f"the next compare did not say it took over the dead compare's lock:\n{r.stderr}")
     if os.path.exists(f"{folder}/.gnclab.lock"):
         fail("a finished compare left its lock behind")
+
+
+def keep_logs_of_failed_runs_only():
+    """--keep-logs failed: the runs that completed lose their log once their metrics are taken, the
+    others keep it; --resume keeps them all under the same policy and flies the completed ones again
+    when every log is asked for."""
+    folder = f"{OUT}/campaign"
+    compare(f"{SCENARIOS}/keep_logs.toml", "--keep-logs", "failed", "-o", folder, expect=3)
+    for seed in (1, 2):
+        good, nan = f"{folder}/good/seed_{seed}", f"{folder}/nan/seed_{seed}"
+        if os.path.exists(f"{good}/log.ulg") or not os.path.getsize(f"{nan}/log.ulg"):
+            fail(f"seed {seed}: a completed run kept its log, or a failed one lost it: {os.listdir(good)} {os.listdir(nan)}")
+        with open(f"{good}/metrics.json") as f:
+            if json.load(f)["log"] != {"dropped": "--keep-logs failed"}:
+                fail(f"seed {seed}: metrics.json does not say the log was dropped")
+    r = compare(f"{SCENARIOS}/keep_logs.toml", "--keep-logs", "failed", "--resume", "-o", folder, expect=3)
+    if "kept 4 of 4 runs" not in r.stderr:
+        fail(f"--resume under the same policy did not keep every run:\n{r.stderr}")
+    r = compare(f"{SCENARIOS}/keep_logs.toml", "--resume", "-o", folder, expect=3)
+    if "kept 2 of 4 runs" not in r.stderr or not os.path.getsize(f"{folder}/good/seed_1/log.ulg"):
+        fail(f"--resume with every log asked for did not fly the completed runs again:\n{r.stderr}")
 
 
 def shipped_scenarios_run():

@@ -27,6 +27,10 @@ report_error(usage_folder_twice 2 "'tests/report/fixtures/tiny_run/' is given tw
              ${f}/tiny_run ${f}/tiny_run/ -o "${out}/twice.html")
 report_error(error_several_one_without_log 1 "no log\\.ulg or log\\.csv in 'tests/report/fixtures/metrics_only'"
              ${f}/tiny_run ${f}/metrics_only -o "${out}/several.html")
+add_test(NAME report.scenario_text_is_the_recorded_copy COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/scenario_text.sh"
+  $<TARGET_FILE:gnclab> "${CMAKE_CURRENT_BINARY_DIR}/out/scenario_text")
+set_tests_properties(report.scenario_text_is_the_recorded_copy PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+  ENVIRONMENT "GNC_PLUGIN_PATH=")
 add_test(NAME report.help COMMAND gnclab report --help)
 set_tests_properties(report.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab report \\[OPTIONS\\] RUN_DIR")
 
