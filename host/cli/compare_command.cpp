@@ -2,8 +2,10 @@
 #include <numeric>
 #include <sched.h>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <set>
 #include <map>
 #include <optional>
@@ -13,6 +15,8 @@
 #include "common/error.hpp"
 #include "common/folder_lock.hpp"
 #include "common/text_file.hpp"
+#include "compare/fingerprint.hpp"
+#include "common/json.hpp"
 #include "compare/interrupt.hpp"
 #include "compare/plan.hpp"
 #include "compare/runs.hpp"
@@ -69,6 +73,7 @@ struct CompareArgs {
   bool no_log = false;
   compare::KeepLogs keep_logs = compare::KeepLogs::all;
   bool resume = false;
+  std::optional<std::string> shard;  // "K/N"
 
   std::optional<std::vector<uint64_t>> seeds() const {
     if (seed_count) {
@@ -110,11 +115,160 @@ report::ReportInput report_input(const compare::Plan& plan, const compare::Summa
 }
 
 
+// runs.csv, the summaries and the report of `runs` into `folder`, and the table on stdout.
+// Exit code 0 when every run completed, 3 otherwise.
+int write_outputs(const fs::path& folder, const compare::Plan& plan, const std::vector<compare::RunOutcome>& runs) {
+  std::vector<std::string> names;
+  for (const compare::Variant& v : plan.variants) names.push_back(v.name);
+  const compare::Summary summary = compare::summarize(names, runs);
+  compare::write_summary_files(folder, summary, plan, runs);
+
+  fmt::print("{}", compare::format_table(summary));
+  const std::string failures = compare::format_failures(plan, runs, 20);
+  if (!failures.empty()) fmt::print("\nruns that did not complete:\n{}", failures);
+  // Last: the results above are already written when the report fails.
+  report::ReportInput input = report_input(plan, summary, runs);
+  compare::write_run_reports(plan, runs, input);
+  report::write_report(input, folder / "report.html");
+  fmt::print("wrote {} (report.html, summary.md, summary.csv, summary.json, runs.csv)\n", folder.string());
+  return failures.empty() ? exit_codes::ok : exit_codes::run_stopped;
+}
+
+// "K/N" as a 0-based shard; a UsageError for anything else.
+compare::Shard parse_shard(const std::string& text) {
+  unsigned long k = 0, n = 0;
+  char slash = 0, rest = 0;
+  if (std::sscanf(text.c_str(), "%lu%c%lu%c", &k, &slash, &n, &rest) != 3 || slash != '/' || text.find('-') != std::string::npos)
+    throw UsageError{fmt::format("--shard: expected K/N (shard K of N, 1 <= K <= N), got '{}'", text)};
+  if (n == 0 || k == 0 || k > n)
+    throw UsageError{fmt::format("--shard {}: K must be 1 to N and N at least 1", text)};
+  return {std::size_t(k - 1), std::size_t(n)};
+}
+
+// The version of shard.json's layout (CHANGELOG.md).
+constexpr int shard_schema_version = 1;
+
+// DIR/shard.json: what `compare merge` needs to rebuild the plan and check the shards share it.
+void write_shard_record(const CompareArgs& a, const compare::Plan& plan, compare::Shard shard, std::size_t runs) {
+  // As typed, with the folder they were typed in: merge, run from there, names them alike.
+  json::Json scenarios = json::Json::array();
+  for (const fs::path& f : a.scenarios) scenarios.push_back(f.string());
+  std::error_code ec;
+  const json::Json doc = {{"schema_version", shard_schema_version},
+                          {"working_directory", fs::current_path(ec).string()},
+                          {"plan_fingerprint", compare::plan_fingerprint(plan)},
+                          {"shard", shard.index + 1},
+                          {"of", shard.count},
+                          {"runs", runs},
+                          {"scenarios", std::move(scenarios)},
+                          {"seeds", plan.monte_carlo.seeds}};
+  write_text_file(a.output / "shard.json", json::dump(doc));
+}
+
+struct MergeArgs {
+  fs::path output;
+  std::vector<fs::path> shards;
+};
+
+struct ShardRecord {
+  fs::path folder;
+  std::string fingerprint;
+  compare::Shard shard;
+  std::vector<fs::path> scenarios;
+  std::vector<uint64_t> seeds;
+};
+
+ShardRecord read_shard_record(const fs::path& folder) {
+  const fs::path file = folder / "shard.json";
+  const std::optional<std::string> text = read_text_file(file);
+  if (!text)
+    throw Error(fmt::format("'{}' has no shard.json: not the folder of a `gnclab compare --shard K/N`",
+                            folder.string()));
+  try {
+    const json::Json doc = json::parse(*text);
+    if (doc.at("schema_version") != shard_schema_version)
+      throw Error(fmt::format("schema_version {} is not {}", doc.at("schema_version").dump(), shard_schema_version));
+    ShardRecord r{folder, doc.at("plan_fingerprint").get<std::string>(),
+                  {doc.at("shard").get<std::size_t>() - 1, doc.at("of").get<std::size_t>()}, {},
+                  doc.at("seeds").get<std::vector<uint64_t>>()};
+    // A relative path as typed where it still names the file from here, else from where it was.
+    const fs::path typed_in = doc.at("working_directory").get<std::string>();
+    std::error_code ec;
+    for (const auto& f : doc.at("scenarios")) {
+      const fs::path path = f.get<std::string>();
+      r.scenarios.push_back(path.is_relative() && !fs::exists(path, ec) ? typed_in / path : path);
+    }
+    if (r.shard.count == 0 || r.shard.index >= r.shard.count) throw Error("shard is not 1 to of");
+    return r;
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: {}", file.string(), e.what()));
+  } catch (const std::exception& e) {
+    throw Error(fmt::format("{}: not a shard record ({})", file.string(), e.what()));
+  }
+}
+
+// compare merge: the shards' runs, checked to be one plan's and to cover it, summarised as an
+// unsharded compare of that plan would be.
+int merge(const MergeArgs& a) {
+  std::vector<ShardRecord> shards;
+  for (const fs::path& folder : a.shards) shards.push_back(read_shard_record(folder));
+  const ShardRecord& first = shards.front();
+  for (const ShardRecord& s : shards) {
+    if (s.fingerprint != first.fingerprint || s.shard.count != first.shard.count)
+      throw Error(fmt::format("'{}' and '{}' are shards of different plans (plan fingerprints {} and {}, {} "
+                              "and {} shards): merge the shards of one compare",
+                              first.folder.string(), s.folder.string(), first.fingerprint, s.fingerprint,
+                              first.shard.count, s.shard.count));
+  }
+  for (const ShardRecord& s : shards) {
+    for (const ShardRecord& o : shards)
+      if (&o != &s && o.shard.index == s.shard.index)
+        throw Error(fmt::format("'{}' and '{}' are both shard {}/{}: give each shard once",
+                                s.folder.string(), o.folder.string(), s.shard.index + 1, s.shard.count));
+  }
+  plugins::Registry registry = default_registry();
+  const compare::Plan plan = compare::load_plan(first.scenarios, first.seeds, registry);
+  if (compare::plan_fingerprint(plan) != first.fingerprint)
+    throw Error(fmt::format("the scenarios, plugins or gnclab changed since the shards flew (plan fingerprint {} "
+                            "now, {} in {}): merge with the gnclab and files that flew them",
+                            compare::plan_fingerprint(plan), first.fingerprint, (first.folder / "shard.json").string()));
+  std::vector<compare::RunOutcome> runs;
+  std::vector<std::string> missing;
+  for (std::size_t k = 0; k < first.shard.count; ++k) {
+    const auto s = std::find_if(shards.begin(), shards.end(), [&](const ShardRecord& r) { return r.shard.index == k; });
+    for (compare::RunOutcome& r : compare::plan_runs(plan, s == shards.end() ? fs::path() : s->folder, {k, first.shard.count})) {
+      if (s != shards.end() && compare::read_flown_run(r)) runs.push_back(std::move(r));
+      else missing.push_back(fmt::format("{} seed {} (shard {}/{}{})", plan.variants[r.variant].name, r.seed, k + 1,
+                                         first.shard.count, s == shards.end() ? ", not given" : ""));
+    }
+  }
+  if (!missing.empty())
+    throw Error(fmt::format("the shards do not cover the plan: {} of {} runs missing: {}{}; fly them (`gnclab "
+                            "compare ... --shard K/N --resume` into that shard's folder) and merge again",
+                            missing.size(), missing.size() + runs.size(),
+                            fmt::join(missing.begin(), missing.begin() + std::min<std::size_t>(missing.size(), 10), ", "),
+                            missing.size() > 10 ? ", ..." : ""));
+  std::sort(runs.begin(), runs.end(), [](const compare::RunOutcome& x, const compare::RunOutcome& y) {
+    return x.variant != y.variant ? x.variant < y.variant : x.seed < y.seed;
+  });
+  std::error_code ec;
+  fs::create_directories(a.output, ec);
+  if (ec || !fs::is_directory(a.output))
+    throw Error(fmt::format("cannot create the output folder '{}': {}; choose another", a.output.string(),
+                            ec ? ec.message() : "not a folder"));
+  const FolderLock lock(a.output);
+  fmt::print(stderr, "compare merge: {} shards, {} runs, into {}\n", shards.size(), runs.size(), a.output.string());
+  return write_outputs(a.output, plan, runs);
+}
+
 int compare(CompareArgs a) {
   std::vector<uint64_t> sorted = a.seed_list;
   std::sort(sorted.begin(), sorted.end());
   if (const auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
     throw UsageError{fmt::format("--seed-list lists seed {} twice", *twice)};
+  if (a.scenarios.empty()) throw UsageError{"missing SCENARIO"};
+  const bool sharded = a.shard.has_value();
+  const compare::Shard shard = sharded ? parse_shard(*a.shard) : compare::Shard{};
   if (a.output.empty()) a.output = fs::path("out") / "compare" / a.scenarios.front().stem();
   plugins::Registry registry = default_registry();
   // Everything is loaded and validated before the first run is forked.
@@ -146,7 +300,7 @@ int compare(CompareArgs a) {
   for (const auto& [name, text] : copies)
     if (!clashing.count(name)) write_text_file(a.output / "scenarios" / name, text);
 
-  const std::size_t total = plan.variants.size() * plan.monte_carlo.seeds.size();
+  const std::size_t total = compare::plan_runs(plan, a.output, shard).size();
   fmt::print(stderr, "compare: {} variants x {} seeds = {} runs, {} at a time, into {}\n",
              plan.variants.size(), plan.monte_carlo.seeds.size(), total, a.jobs, a.output.string());
   compare::Progress progress(total, stderr);
@@ -158,7 +312,7 @@ int compare(CompareArgs a) {
   if (timeout_s == 0) timeout_s = default_timeout_s;
   const std::vector<compare::RunOutcome> runs = compare::run_plan(
       plan, a.output, {a.jobs, timeout_s, [&] { return interrupt.signal() != 0; }}, &progress,
-      a.resume);
+      a.resume, shard);
   if (a.resume) {
     const auto kept = std::count_if(runs.begin(), runs.end(), [](const compare::RunOutcome& r) { return r.kept; });
     fmt::print(stderr, "compare: --resume kept {} of {} runs from {}; flew the others\n", kept,
@@ -173,22 +327,20 @@ int compare(CompareArgs a) {
                        "started; the summaries cover the runs that completed\n",
                compare::signal_description(interrupt.signal()));
 
-  std::vector<std::string> names;
-  for (const compare::Variant& v : plan.variants) names.push_back(v.name);
-  const compare::Summary summary = compare::summarize(names, runs);
-  compare::write_summary_files(a.output, summary, plan, runs);
-
-  fmt::print("{}", compare::format_table(summary));
-  const std::string failures = compare::format_failures(plan, runs, 20);
-  if (!failures.empty()) fmt::print("\nruns that did not complete:\n{}", failures);
-  // Last: the results above are already written when the report fails.
-  report::ReportInput input = report_input(plan, summary, runs);
-  compare::write_run_reports(plan, runs, input);
-  report::write_report(input, a.output / "report.html");
-  fmt::print("wrote {} (report.html, summary.md, summary.csv, summary.json, runs.csv)\n",
-             a.output.string());
+  if (sharded) {
+    write_shard_record(a, plan, shard, runs.size());
+    const auto failed = std::count_if(runs.begin(), runs.end(), [](const compare::RunOutcome& r) {
+      return r.outcome != compare::Outcome::completed;
+    });
+    fmt::print("shard {}/{}: flew {} runs into {} ({} did not complete); merge the shards with "
+               "`gnclab compare merge OUT SHARD_DIR...`\n",
+               shard.index + 1, shard.count, runs.size(), a.output.string(), failed);
+    if (interrupted) return 128 + interrupt.signal();
+    return failed ? exit_codes::run_stopped : exit_codes::ok;
+  }
+  const int code = write_outputs(a.output, plan, runs);
   if (interrupted) return 128 + interrupt.signal();  // as the shell reports it
-  return failures.empty() ? exit_codes::ok : exit_codes::run_stopped;
+  return code;
 }
 
 }  // namespace
@@ -197,8 +349,7 @@ Action add_compare_command(CLI::App& gnclab) {
   CLI::App* cmd = gnclab.add_subcommand("compare", "fly variants over the same seeds: statistics table, CSV, JSON, report");
   cmd->footer(fmt::format("{}\n\n{}", compare_description, compare_footer));
   auto a = std::make_shared<CompareArgs>();
-  cmd->add_option("SCENARIO", a->scenarios, "the scenario files, one variant each (or their [[variant]] tables)")
-      ->required();
+  cmd->add_option("SCENARIO", a->scenarios, "the scenario files, one variant each (or their [[variant]] tables)");
   cmd->add_option("-o,--output", a->output, "output folder (default: out/compare/<first scenario's file name>)")
       ->type_name("DIR");
   cmd->add_option("-j,--jobs", a->jobs, "runs at once, each in its own process (default: the CPUs this process may use)")
@@ -226,11 +377,24 @@ Action add_compare_command(CLI::App& gnclab) {
       ->transform(CLI::CheckedTransformer(std::map<std::string, compare::KeepLogs>{
           {"all", compare::KeepLogs::all}, {"failed", compare::KeepLogs::failed}, {"none", compare::KeepLogs::none}}))
       ->excludes("--no-log");
+  cmd->add_option("--shard", a->shard,
+                  "fly only shard K of N of the plan's runs (run i of the plan's order goes to shard i mod N), "
+                  "into DIR with a shard.json; `gnclab compare merge` joins the shards")
+      ->type_name("K/N");
   cmd->add_flag("--resume", a->resume,
                 "keep the runs an earlier compare into DIR flew with exactly this setup (same gnclab, "
                 "scenario text, plugin libraries, dispersion and seed: the fingerprint in each "
                 "metrics.json) and fly only the others, e.g. after Ctrl-C");
-  return [a] { return compare(*a); };
+  CLI::App* merge_cmd = cmd->add_subcommand("merge", "join the shards of one compare (--shard K/N) into its outputs");
+  merge_cmd->footer(
+      "Checks that the shard folders are of one plan (the plan fingerprint in each shard.json: the same\n"
+      "gnclab, scenario texts, plugin libraries, dispersion and seeds), each given once, and that together\n"
+      "they hold every run (naming the missing ones), then writes into OUT the runs.csv, summaries and\n"
+      "report.html an unsharded compare of that plan writes. The runs stay in their shard folders.");
+  auto m = std::make_shared<MergeArgs>();
+  merge_cmd->add_option("OUT", m->output, "the merged outputs' folder")->required();
+  merge_cmd->add_option("SHARD_DIR", m->shards, "the shards' folders")->required();
+  return [a, m, merge_cmd] { return merge_cmd->parsed() ? merge(*m) : compare(*a); };
 }
 
 }  // namespace gnc::cli

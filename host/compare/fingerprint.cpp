@@ -75,4 +75,34 @@ std::string run_fingerprint(const Variant& variant, const Dispersion& dispersion
   return fmt::format("{:016x}", h.hash);
 }
 
+std::string plan_fingerprint(const Plan& plan) {
+  static const std::optional<uint64_t> executable =
+      file_hash(boost::dll::program_location().string());
+  if (!executable || plan.variants.empty()) return "";
+  std::error_code ec;
+  const std::filesystem::path root =
+      std::filesystem::weakly_canonical(plan.variants.front().scenario.file, ec).parent_path();
+  Fnv1a h;
+  h.add("gnclab-plan-fingerprint/1");
+  h.add(*executable);
+  for (const Variant& variant : plan.variants) {
+    const scenario::Scenario& sc = variant.scenario;
+    h.add(std::filesystem::weakly_canonical(sc.file, ec).lexically_relative(root).generic_string());
+    h.add(variant.file_text);
+    h.add(variant.name);
+    bool readable = add_plugin(h, sc.guidance);
+    for (const scenario::PluginChoice& n : sc.navigation) readable &= add_plugin(h, n);
+    readable &= add_plugin(h, sc.controller);
+    if (sc.recovery_controller) readable &= add_plugin(h, *sc.recovery_controller);
+    if (!readable) return "";
+  }
+  const Dispersion& d = plan.monte_carlo.dispersion;
+  h.add(d.mass_rel);
+  h.add(d.inertia_rel);
+  h.add(d.motor_strength_rel);
+  for (const double x : d.initial_position_m) h.add(x);
+  for (const uint64_t seed : plan.monte_carlo.seeds) h.add(seed);
+  return fmt::format("{:016x}", h.hash);
+}
+
 }  // namespace gnc::compare

@@ -17,4 +17,11 @@ namespace gnc::compare {
 // Empty when a file it covers cannot be read: such a run is never kept.
 std::string run_fingerprint(const Variant& variant, const Dispersion& dispersion, uint64_t seed);
 
+// What decides a whole plan's results, the same from any folder or machine that sees the same
+// files: gnclab's executable, every variant's name, scenario text and path relative to the
+// first scenario's folder, the plugin libraries, the dispersion and every seed. The shards of
+// one compare (--shard K/N) carry it, and `compare merge` refuses shards whose differ. Empty
+// when a file it covers cannot be read.
+std::string plan_fingerprint(const Plan& plan);
+
 }  // namespace gnc::compare

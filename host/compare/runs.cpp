@@ -262,24 +262,34 @@ std::optional<DecodedResult> decode_result(const std::string& record) {
 
 namespace {
 
-// An earlier compare's result for this very run, read back from its metrics.json (numbers in
-// shortest round-trip form: the same doubles). False when there is none to keep.
-bool keep_earlier(const Plan& plan, RunOutcome& run) {
-  const std::optional<std::string> text = read_text_file(run.folder / "metrics.json");
-  if (!text) return false;
+// A run's metrics.json as its compare wrote it: nullopt when it is missing, cut short, edited
+// (its checksum) or of another schema. Numbers in shortest round-trip form: the same doubles.
+struct Recorded {
+  std::string fingerprint;
+  Outcome outcome;
+  std::string message;
+  double end_time_s;
+  uint32_t ticks;
+  std::vector<run::Figure> figures;
+  json::Json log;
+};
+
+std::optional<Recorded> read_recorded(const fs::path& file) {
+  const std::optional<std::string> text = read_text_file(file);
+  if (!text) return std::nullopt;
   json::Json doc;
   try {
     doc = json::parse(*text);
   } catch (const Error&) {
-    return false;  // cut short (a killed compare): fly it again
+    return std::nullopt;  // cut short (a killed compare)
   }
-  if (!doc.is_object()) return false;
-  // Kept only as written: a hand-edited metric, or a file of an older gnclab, is flown again.
+  if (!doc.is_object()) return std::nullopt;
+  // Only as written: a hand-edited metric, or a file of an older gnclab, is not a record.
   const auto integrity = doc.find("integrity");
-  if (integrity == doc.end() || !integrity->is_string()) return false;
+  if (integrity == doc.end() || !integrity->is_string()) return std::nullopt;
   const std::string recorded = integrity->get<std::string>();
   doc.erase("integrity");
-  if (integrity_of(doc) != recorded) return false;
+  if (integrity_of(doc) != recorded) return std::nullopt;
   const auto string_of = [&](const char* key) -> std::optional<std::string> {
     const auto it = doc.find(key);
     return it != doc.end() && it->is_string() ? std::optional(it->get<std::string>()) : std::nullopt;
@@ -294,37 +304,43 @@ bool keep_earlier(const Plan& plan, RunOutcome& run) {
   const auto metrics = doc.find("metrics");
   std::optional<std::vector<run::Figure>> figures;
   if (metrics != doc.end()) figures = run::figures_from_json(*metrics);
-  if (run.fingerprint.empty() || fingerprint != run.fingerprint || !outcome || !message ||
-      !end_time || !ticks || !(*ticks >= 0 && *ticks <= 4294967295.0) || !figures ||
-      !doc.contains("schema_version") || doc["schema_version"] != run::metrics_schema_version)
-    return false;
+  const std::optional<run::Outcome> named = outcome ? run::outcome_from_text(*outcome) : std::nullopt;
+  if (!fingerprint || !named || !message || !end_time || !ticks || !(*ticks >= 0 && *ticks <= 4294967295.0) ||
+      !figures || !doc.contains("schema_version") || doc["schema_version"] != run::metrics_schema_version)
+    return std::nullopt;
+  return Recorded{*fingerprint, *named, *message, *end_time, uint32_t(*ticks), std::move(*figures),
+                  doc.contains("log") ? doc["log"] : json::Json()};
+}
+
+// An earlier compare's result for this very run, to keep instead of flying it (--resume).
+bool keep_earlier(const Plan& plan, RunOutcome& run) {
+  const std::optional<Recorded> r = read_recorded(run.folder / "metrics.json");
+  if (!r || run.fingerprint.empty() || r->fingerprint != run.fingerprint) return false;
   // The simulator's own outcomes repeat; a signal, timeout or interrupt may not.
-  const std::optional<Outcome> simulated = simulator_outcome(*outcome);
-  if (!simulated) return false;
+  if (!simulator_outcome(outcome_name(r->outcome))) return false;
   std::error_code error;
   const scenario::Output& output = plan.variants[run.variant].scenario.output;
-  const fs::path log = log_file(run.folder, output);
   // The very log the run wrote: a log cut short or changed since is flown again.
   // A log the plan drops is not needed (and one it would keep is: fly it again to get it).
-  if (output.log && (!doc.contains("log") || doc["log"] != log_json(plan, run_as_recorded(run, *simulated), true)))
-    return false;
-  if (!output.log) fs::remove(log, error);  // --no-log now
-  run.outcome = *simulated;
-  run.message = one_line(*message);  // as a fresh run's message reaches the parent
-  run.end_time_s = *end_time;
-  run.ticks = uint32_t(*ticks);
-  run.figures = std::move(*figures);
+  if (output.log && r->log != log_json(plan, run_as_recorded(run, r->outcome), true)) return false;
+  if (!output.log) fs::remove(log_file(run.folder, output), error);  // --no-log now
+  run.outcome = r->outcome;
+  run.message = one_line(r->message);  // as a fresh run's message reaches the parent
+  run.end_time_s = r->end_time_s;
+  run.ticks = r->ticks;
+  run.figures = r->figures;
   run.kept = true;
   return true;
 }
 
 }  // namespace
 
-std::vector<RunOutcome> run_plan(const Plan& plan, const fs::path& output, const Isolation& limits,
-                                 Progress* progress, bool resume) {
+std::vector<RunOutcome> plan_runs(const Plan& plan, const fs::path& output, Shard shard) {
   std::vector<RunOutcome> runs;
+  std::size_t index = 0;
   for (std::size_t v = 0; v < plan.variants.size(); ++v)
     for (const uint64_t seed : plan.monte_carlo.seeds) {
+      if (index++ % shard.count != shard.index) continue;
       RunOutcome r;
       r.variant = v;
       r.seed = seed;
@@ -332,6 +348,24 @@ std::vector<RunOutcome> run_plan(const Plan& plan, const fs::path& output, const
       r.fingerprint = run_fingerprint(plan.variants[v], plan.monte_carlo.dispersion, seed);
       runs.push_back(std::move(r));
     }
+  return runs;
+}
+
+bool read_flown_run(RunOutcome& run) {
+  const std::optional<Recorded> r = read_recorded(run.folder / "metrics.json");
+  if (!r) return false;
+  run.outcome = r->outcome;
+  run.message = one_line(r->message);
+  run.end_time_s = r->end_time_s;
+  run.ticks = r->ticks;
+  run.figures = r->figures;
+  run.kept = true;
+  return true;
+}
+
+std::vector<RunOutcome> run_plan(const Plan& plan, const fs::path& output, const Isolation& limits,
+                                 Progress* progress, bool resume, Shard shard) {
+  std::vector<RunOutcome> runs = plan_runs(plan, output, shard);
   std::vector<std::size_t> to_fly;  // indices into runs
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (resume && keep_earlier(plan, runs[i])) {

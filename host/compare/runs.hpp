@@ -40,8 +40,22 @@ struct RunOutcome {
 // started: all of them `interrupted`. With `resume`, a run whose folder holds the metrics.json
 // of the same run (same fingerprint, an outcome of the simulator's own, its log.csv when the
 // scenario logs) is kept as it is, not flown again. `progress` may be null.
+// A deterministic share of a plan's runs (compare --shard K/N): run i of the plan's order
+// (variants, then seeds) belongs to shard i mod N. {0, 1} is the whole plan.
+struct Shard {
+  std::size_t index = 0, count = 1;  // 0-based
+};
+
+// The plan's runs (of one shard), in the plan's order, their folders under `output`.
+std::vector<RunOutcome> plan_runs(const Plan& plan, const std::filesystem::path& output, Shard shard = {});
+
 std::vector<RunOutcome> run_plan(const Plan& plan, const std::filesystem::path& output,
-                                 const Isolation& limits, Progress* progress, bool resume = false);
+                                 const Isolation& limits, Progress* progress, bool resume = false,
+                                 Shard shard = {});
+
+// Fills `run` from the metrics.json in its folder as a compare wrote it (any outcome, the
+// checksum checked): false when it is missing, cut short or edited (compare merge).
+bool read_flown_run(RunOutcome& run);
 
 // The record a child sends its parent: versioned text lines, numbers in shortest round-trip
 // form, so the parent gets the exact doubles. decode_result returns std::nullopt for a record

@@ -23,7 +23,7 @@ foreach(case identical_seeds_give_identical_metrics metrics_independent_of_jobs_
     shipped_scenarios_run run_flies_one_compare_run_alone no_log_writes_metrics_only
     resume_flies_only_what_is_missing run_names_the_plugin_that_crashed_hung_or_threw
     plugin_messages_are_kept_and_bounded one_compare_per_folder own_reports_for_traced_and_first_failed_runs
-    keep_logs_of_failed_runs_only)
+    keep_logs_of_failed_runs_only shards_merge_into_the_unsharded_outputs)
   add_test(NAME compare.${case} COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py" ${case}
            WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
   set_tests_properties(compare.${case} PROPERTIES ENVIRONMENT

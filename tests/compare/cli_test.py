@@ -596,6 +596,57 @@ def keep_logs_of_failed_runs_only():
         fail(f"--resume with every log asked for did not fly the completed runs again:\n{r.stderr}")
 
 
+def shards_merge_into_the_unsharded_outputs():
+    """Three shards (one flown from another folder) merged: the same runs.csv, summaries and report
+    tables as the unsharded compare (the runs' folders aside); bad shard sets named; --resume on
+    a shard flies only what that shard misses."""
+    scenario = f"{SCENARIOS}/identical.toml"
+    compare(scenario, "-o", f"{OUT}/full")
+    for k in (1, 2):
+        r = compare(scenario, "--shard", f"{k}/3", "-o", f"{OUT}/shard{k}")
+        if f"shard {k}/3: flew 2 runs" not in r.stdout:
+            fail(f"shard {k}/3 did not fly its 2 of the 6 runs:\n{r.stdout}")
+    # The third from another folder, the scenario named by its absolute path.
+    r = subprocess.run([GNCLAB, "compare", os.path.abspath(scenario), "--shard", "3/3", "-o", f"{OUT}/shard3"],
+                       capture_output=True, text=True, cwd="/")
+    if r.returncode != 0:
+        fail(f"shard 3/3 from / failed:\n{r.stderr}")
+    shards = [f"{OUT}/shard{k}" for k in (1, 2, 3)]
+    r = subprocess.run([GNCLAB, "compare", "merge", f"{OUT}/merged", *shards], capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"compare merge: exit {r.returncode}\n{r.stderr}")
+    for name in ("runs.csv", "summary.csv", "summary.md"):
+        with open(f"{OUT}/full/{name}", "rb") as a, open(f"{OUT}/merged/{name}", "rb") as b:
+            if a.read() != b.read():
+                fail(f"the merged {name} differs from the unsharded compare's")
+    def without_folders(path):
+        with open(path) as f:
+            return [line for line in f if '"folder":' not in line]
+    if without_folders(f"{OUT}/full/summary.json") != without_folders(f"{OUT}/merged/summary.json"):
+        fail("the merged summary.json differs from the unsharded compare's beyond the runs' folders")
+    # Bad sets: a shard missing (its runs named), a shard twice, a shard of another plan.
+    r = subprocess.run([GNCLAB, "compare", "merge", f"{OUT}/m2", shards[0], shards[2]], capture_output=True, text=True)
+    if r.returncode != 1 or "2 of 6 runs missing: a seed 2 (shard 2/3, not given), b seed 2" not in r.stderr:
+        fail(f"merge without shard 2: exit {r.returncode}\n{r.stderr}")
+    r = subprocess.run([GNCLAB, "compare", "merge", f"{OUT}/m3", shards[0], shards[0]], capture_output=True, text=True)
+    if r.returncode != 1 or "are both shard 1/3" not in r.stderr:
+        fail(f"merge with shard 1 twice: exit {r.returncode}\n{r.stderr}")
+    compare(scenario, "--seeds", "2", "--shard", "1/2", "-o", f"{OUT}/foreign")
+    r = subprocess.run([GNCLAB, "compare", "merge", f"{OUT}/m4", shards[0], f"{OUT}/foreign"], capture_output=True, text=True)
+    if r.returncode != 1 or "are shards of different plans" not in r.stderr:
+        fail(f"merge with a foreign shard: exit {r.returncode}\n{r.stderr}")
+    # A shard folder missing a run: named by merge, flown alone by --resume.
+    shutil.rmtree(f"{OUT}/shard2/b/seed_2")
+    r = subprocess.run([GNCLAB, "compare", "merge", f"{OUT}/m5", *shards], capture_output=True, text=True)
+    if r.returncode != 1 or "1 of 6 runs missing: b seed 2 (shard 2/3)" not in r.stderr:
+        fail(f"merge with a run missing: exit {r.returncode}\n{r.stderr}")
+    r = compare(scenario, "--shard", "2/3", "--resume", "-o", f"{OUT}/shard2")
+    if "kept 1 of 2 runs" not in r.stderr:
+        fail(f"--resume on a shard did not fly only its missing run:\n{r.stderr}")
+    compare(scenario, "--shard", "0/3", expect=2)
+    compare(scenario, "--shard", "1/0", expect=2)
+
+
 def shipped_scenarios_run():
     """Each shipped compare with few seeds: it runs, and its summaries are honest about failures.
     The failures themselves are not pinned (the plant changes): the test counts the runs' own."""
