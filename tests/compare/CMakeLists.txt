@@ -30,6 +30,11 @@ foreach(case identical_seeds_give_identical_metrics metrics_independent_of_jobs_
     "GNC_PLUGIN_PATH=${fixtures}:${CMAKE_BINARY_DIR}/tests/host/fixtures/faulty;GNCLAB=$<TARGET_FILE:gnclab>;OUT=${CMAKE_CURRENT_BINARY_DIR}/out/${case}")
 endforeach()
 
+# The README's GNU parallel recipe, on this one host.
+add_test(NAME compare.parallel_recipe COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/parallel_recipe.sh"
+  $<TARGET_FILE:gnclab> "${CMAKE_CURRENT_BINARY_DIR}/out/parallel_recipe" WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+set_tests_properties(compare.parallel_recipe PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH=")
+
 # Bad input: one clear line on stderr and the exit code.
 set(expect "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh")
 function(compare_error name code regex)
