@@ -3,6 +3,7 @@
 #include <sched.h>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -23,6 +24,7 @@
 #include "compare/report_table.hpp"
 #include "compare/summary.hpp"
 #include "report/report.hpp"
+#include "firmware/process.hpp"
 
 namespace gnc::cli {
 
@@ -74,6 +76,9 @@ struct CompareArgs {
   compare::KeepLogs keep_logs = compare::KeepLogs::all;
   bool resume = false;
   std::optional<std::string> shard;  // "K/N"
+  bool slurm = false, dry_run = false;
+  std::optional<std::string> partition, time_limit;
+  std::size_t shards = 8;
 
   std::optional<std::vector<uint64_t>> seeds() const {
     if (seed_count) {
@@ -149,7 +154,8 @@ compare::Shard parse_shard(const std::string& text) {
 constexpr int shard_schema_version = 1;
 
 // DIR/shard.json: what `compare merge` needs to rebuild the plan and check the shards share it.
-void write_shard_record(const CompareArgs& a, const compare::Plan& plan, compare::Shard shard, std::size_t runs) {
+void write_shard_record(const CompareArgs& a, const compare::Plan& plan, compare::Shard shard, std::size_t runs,
+                        bool finished) {
   // As typed, with the folder they were typed in: merge, run from there, names them alike.
   json::Json scenarios = json::Json::array();
   for (const fs::path& f : a.scenarios) scenarios.push_back(f.string());
@@ -160,6 +166,7 @@ void write_shard_record(const CompareArgs& a, const compare::Plan& plan, compare
                           {"shard", shard.index + 1},
                           {"of", shard.count},
                           {"runs", runs},
+                          {"finished", finished},
                           {"scenarios", std::move(scenarios)},
                           {"seeds", plan.monte_carlo.seeds}};
   write_text_file(a.output / "shard.json", json::dump(doc));
@@ -261,6 +268,120 @@ int merge(const MergeArgs& a) {
   return write_outputs(a.output, plan, runs);
 }
 
+// A word for a POSIX shell, quoted when it needs to be.
+std::string shell_word(const std::string& word) {
+  if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@%") == std::string::npos)
+    return word;
+  std::string quoted = "'";
+  for (const char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// --slurm: a job array of --shards shards (one array task each, into DIR/shards/<K>) and a merge
+// job that runs after the array whatever its tasks' ends (afterany: a failed shard still gets a
+// merge, which names what is missing). The scripts go to DIR/slurm/; --dry-run prints them.
+int submit_to_slurm(const CompareArgs& a) {
+  if (a.shards == 0) throw UsageError{"--shards: at least 1"};
+  std::error_code ec;
+  const fs::path cwd = fs::current_path(ec);
+  const fs::path out = fs::absolute(a.output);
+  const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
+  std::string shard_args;
+  for (const fs::path& f : a.scenarios) shard_args += " " + shell_word(f.string());
+  if (a.seed_count) shard_args += fmt::format(" --seeds {}", *a.seed_count);
+  if (!a.seed_list.empty()) shard_args += fmt::format(" --seed-list {}", fmt::join(a.seed_list, ","));
+  if (a.timeout_s) shard_args += fmt::format(" --timeout {}", *a.timeout_s);
+  if (a.no_log) shard_args += " --no-log";
+  if (a.keep_logs == compare::KeepLogs::failed) shard_args += " --keep-logs failed";
+  const char* plugin_path = std::getenv("GNC_PLUGIN_PATH");
+  std::string header = fmt::format("#!/bin/bash\n#SBATCH --job-name=gnclab-{}\n", a.scenarios.front().stem().string());
+  if (a.partition) header += fmt::format("#SBATCH --partition={}\n", *a.partition);
+  if (a.time_limit) header += fmt::format("#SBATCH --time={}\n", *a.time_limit);
+  const std::string environment = fmt::format("cd {}\n{}", shell_word(cwd.string()),
+      plugin_path ? fmt::format("export GNC_PLUGIN_PATH={}\n", shell_word(plugin_path)) : std::string("unset GNC_PLUGIN_PATH\n"));
+  const std::string array = fmt::format(
+      "{}#SBATCH --array=1-{}\n#SBATCH --cpus-per-task={}\n#SBATCH --output={}/slurm-%A_%a.log\n"
+      "# One shard of gnclab compare per array task (written by gnclab compare --slurm).\n{}"
+      "exec {} compare{} --jobs {} --resume --shard \"$SLURM_ARRAY_TASK_ID/{}\" -o {}/shards/\"$SLURM_ARRAY_TASK_ID\"\n",
+      header, a.shards, a.jobs, shell_word((out / "slurm").string()), environment, shell_word(self), shard_args, a.jobs,
+      a.shards, shell_word(out.string()));
+  std::string shard_dirs;
+  for (std::size_t k = 1; k <= a.shards; ++k) shard_dirs += " " + shell_word((out / "shards" / std::to_string(k)).string());
+  const std::string merge = fmt::format(
+      "{}#SBATCH --output={}/slurm-merge-%j.log\n# The merge of the shards (written by gnclab compare --slurm).\n{}"
+      "exec {} compare merge {}{}\n",
+      header, shell_word((out / "slurm").string()), environment, shell_word(self), shell_word(out.string()), shard_dirs);
+  if (a.dry_run) {
+    fmt::print("# {}/slurm/array.sh\n{}\n# {}/slurm/merge.sh (sbatch --dependency=afterany:<array job>)\n{}",
+               out.string(), array, out.string(), merge);
+    return exit_codes::ok;
+  }
+  const std::string sbatch = firmware::find_program("sbatch").string();
+  if (sbatch.empty())
+    throw Error("'sbatch' is not on PATH: --slurm submits to Slurm from a machine that has it (a login node); "
+                "--dry-run prints the scripts");
+  fs::create_directories(out / "slurm", ec);
+  write_text_file(out / "slurm" / "array.sh", array);
+  write_text_file(out / "slurm" / "merge.sh", merge);
+  auto submit = [&](const std::vector<std::string>& args) {
+    const fs::path answer = out / "slurm" / "sbatch.txt";
+    if (firmware::run_program(args, answer) != 0)
+      throw Error(fmt::format("sbatch failed: {}", firmware::tail_of(answer, 5)));
+    std::string id = read_text_file(answer).value_or("");
+    id.erase(id.find_last_not_of(" \n") + 1);
+    return id.substr(0, id.find(';'));
+  };
+  const std::string array_id = submit({sbatch, "--parsable", (out / "slurm" / "array.sh").string()});
+  const std::string merge_id =
+      submit({sbatch, "--parsable", "--dependency=afterany:" + array_id, (out / "slurm" / "merge.sh").string()});
+  fmt::print("submitted job array {} ({} shards into {}/shards) and merge job {} (after the array, into {}); "
+             "follow it with `gnclab compare status {}`\n",
+             array_id, a.shards, out.string(), merge_id, out.string(), out.string());
+  return exit_codes::ok;
+}
+
+// compare status DIR...: each shard's progress from its folder (done, failed, running), read
+// from the files alone: no Slurm query.
+int status(const std::vector<fs::path>& folders) {
+  std::vector<fs::path> shards;
+  std::error_code ec;
+  for (const fs::path& f : folders) {
+    if (fs::exists(f / "shard.json", ec)) shards.push_back(f);
+    else if (fs::is_directory(f / "shards", ec))
+      for (const fs::directory_entry& e : fs::directory_iterator(f / "shards", ec))
+        if (e.is_directory()) shards.push_back(e.path());
+  }
+  if (shards.empty()) {
+    std::vector<std::string> names;
+    for (const fs::path& f : folders) names.push_back(f.string());
+    throw Error(fmt::format("no shard folders in {}: give the folders of `compare --shard` runs, or the -o folder of "
+                            "`compare --slurm`", fmt::join(names, ", ")));
+  }
+  std::sort(shards.begin(), shards.end());
+  std::size_t all_done = 0, all_runs = 0;
+  for (const fs::path& folder : shards) {
+    const ShardRecord r = read_shard_record(folder);
+    const json::Json doc = json::parse(read_text_file(folder / "shard.json").value_or("{}"));
+    const std::size_t runs = doc.value("runs", std::size_t{0});
+    std::size_t done = 0, failed = 0;
+    for (const fs::directory_entry& v : fs::directory_iterator(folder, ec))
+      if (v.is_directory())
+        for (const fs::directory_entry& run : fs::directory_iterator(v.path(), ec))
+          if (const std::optional<std::string> text = read_text_file(run.path() / "metrics.json")) {
+            ++done;
+            if (text->find("\"outcome\": \"completed\"") == std::string::npos) ++failed;
+          }
+    const bool finished = doc.value("finished", false);
+    const char* state = finished ? "finished" : fs::exists(folder / ".gnclab.lock", ec) ? "running" : "stopped";
+    fmt::print("shard {}/{}  {:<8}  {} of {} runs done, {} did not complete  ({})\n", r.shard.index + 1,
+               r.shard.count, state, done, runs, failed, folder.string());
+    all_done += done;
+    all_runs += runs;
+  }
+  fmt::print("{} of {} runs done in {} shard folders\n", all_done, all_runs, shards.size());
+  return exit_codes::ok;
+}
+
 int compare(CompareArgs a) {
   std::vector<uint64_t> sorted = a.seed_list;
   std::sort(sorted.begin(), sorted.end());
@@ -270,6 +391,7 @@ int compare(CompareArgs a) {
   const bool sharded = a.shard.has_value();
   const compare::Shard shard = sharded ? parse_shard(*a.shard) : compare::Shard{};
   if (a.output.empty()) a.output = fs::path("out") / "compare" / a.scenarios.front().stem();
+  if (a.slurm) return submit_to_slurm(a);
   plugins::Registry registry = default_registry();
   // Everything is loaded and validated before the first run is forked.
   compare::Plan plan = compare::load_plan(a.scenarios, a.seeds(), registry);
@@ -310,6 +432,7 @@ int compare(CompareArgs a) {
     timeout_s = std::max(timeout_s, v.scenario.simulation.wall_time_limit_s.value_or(0));
   if (a.timeout_s) timeout_s = *a.timeout_s;
   if (timeout_s == 0) timeout_s = default_timeout_s;
+  if (sharded) write_shard_record(a, plan, shard, total, false);  // for `compare status` while it flies
   const std::vector<compare::RunOutcome> runs = compare::run_plan(
       plan, a.output, {a.jobs, timeout_s, [&] { return interrupt.signal() != 0; }}, &progress,
       a.resume, shard);
@@ -328,7 +451,7 @@ int compare(CompareArgs a) {
                compare::signal_description(interrupt.signal()));
 
   if (sharded) {
-    write_shard_record(a, plan, shard, runs.size());
+    write_shard_record(a, plan, shard, runs.size(), true);
     const auto failed = std::count_if(runs.begin(), runs.end(), [](const compare::RunOutcome& r) {
       return r.outcome != compare::Outcome::completed;
     });
@@ -385,6 +508,19 @@ Action add_compare_command(CLI::App& gnclab) {
                 "keep the runs an earlier compare into DIR flew with exactly this setup (same gnclab, "
                 "scenario text, plugin libraries, dispersion and seed: the fingerprint in each "
                 "metrics.json) and fly only the others, e.g. after Ctrl-C");
+  CLI::Option* slurm = cmd->add_flag("--slurm", a->slurm,
+                                     "submit the compare to Slurm as a job array of --shards shards into DIR/shards/<K> "
+                                     "and a merge job into DIR after it (sbatch)");
+  cmd->add_option("--shards", a->shards, "the number of shards with --slurm (default 8)")->type_name("N")->needs(slurm);
+  cmd->add_option("--partition", a->partition, "the Slurm partition (with --slurm)")->type_name("P")->needs(slurm);
+  cmd->add_option("--time", a->time_limit, "each array task's Slurm time limit (with --slurm)")
+      ->type_name("HH:MM:SS")->needs(slurm);
+  cmd->add_flag("--dry-run", a->dry_run, "with --slurm: print the job scripts, submit nothing")->needs(slurm);
+
+  CLI::App* status_cmd = cmd->add_subcommand("status", "each shard's progress (done, failed, running) from its folder");
+  auto status_dirs = std::make_shared<std::vector<fs::path>>();
+  status_cmd->add_option("DIR", *status_dirs, "shard folders, or the -o folder of compare --slurm")->required();
+
   CLI::App* merge_cmd = cmd->add_subcommand("merge", "join the shards of one compare (--shard K/N) into its outputs");
   merge_cmd->footer(
       "Checks that the shard folders are of one plan (the plan fingerprint in each shard.json: the same\n"
@@ -394,7 +530,11 @@ Action add_compare_command(CLI::App& gnclab) {
   auto m = std::make_shared<MergeArgs>();
   merge_cmd->add_option("OUT", m->output, "the merged outputs' folder")->required();
   merge_cmd->add_option("SHARD_DIR", m->shards, "the shards' folders")->required();
-  return [a, m, merge_cmd] { return merge_cmd->parsed() ? merge(*m) : compare(*a); };
+  return [a, m, merge_cmd, status_cmd, status_dirs] {
+    if (merge_cmd->parsed()) return merge(*m);
+    if (status_cmd->parsed()) return status(*status_dirs);
+    return compare(*a);
+  };
 }
 
 }  // namespace gnc::cli

@@ -60,3 +60,19 @@ compare_error(keep_logs_and_no_log 2 "^gnclab compare: --no-log excludes --keep-
 compare_error(unknown_option 2 "unknown option '--fast'" COMMAND ${s}/identical.toml --fast)
 add_test(NAME compare.help COMMAND gnclab compare --help)
 set_tests_properties(compare.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab compare")
+
+# --slurm: the job array and the merge job, printed with --dry-run; without sbatch, an error.
+add_test(NAME compare.slurm_dry_run COMMAND $<TARGET_FILE:gnclab> compare tests/compare/scenarios/identical.toml
+  --seeds 4 --slurm --shards 2 --partition short --time 00:10:00 --dry-run -o "${CMAKE_CURRENT_BINARY_DIR}/out/slurm")
+set_tests_properties(compare.slurm_dry_run PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+  PASS_REGULAR_EXPRESSION "#SBATCH --partition=short\n#SBATCH --time=00:10:00\n#SBATCH --array=1-2\n.*compare tests/compare/scenarios/identical\\.toml --seeds 4 --jobs [0-9]+ --resume --shard \"\\$SLURM_ARRAY_TASK_ID/2\" -o [^ ]*/out/slurm/shards/\"\\$SLURM_ARRAY_TASK_ID\".*compare merge [^ ]*/out/slurm [^ ]*/out/slurm/shards/1 [^ ]*/out/slurm/shards/2")
+compare_error(slurm_without_sbatch 1 "'sbatch' is not on PATH: --slurm submits to Slurm from a machine that has it"
+  COMMAND tests/compare/scenarios/identical.toml --slurm -o ${CMAKE_CURRENT_BINARY_DIR}/out/slurm_none)
+# A PATH with the tools expect_error.sh uses and no sbatch, whatever the machine has installed.
+set(no_sbatch "${CMAKE_CURRENT_BINARY_DIR}/path_without_sbatch")
+file(MAKE_DIRECTORY "${no_sbatch}")
+foreach(tool bash env mktemp wc cat rm grep)
+  find_program(tool_${tool} ${tool} REQUIRED)
+  file(CREATE_LINK "${tool_${tool}}" "${no_sbatch}/${tool}" SYMBOLIC)
+endforeach()
+set_tests_properties(compare.slurm_without_sbatch PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH=;PATH=${no_sbatch}")

@@ -643,6 +643,10 @@ def shards_merge_into_the_unsharded_outputs():
     r = compare(scenario, "--shard", "2/3", "--resume", "-o", f"{OUT}/shard2")
     if "kept 1 of 2 runs" not in r.stderr:
         fail(f"--resume on a shard did not fly only its missing run:\n{r.stderr}")
+    r = subprocess.run([GNCLAB, "compare", "status", f"{OUT}/shard1", f"{OUT}/shard2"], capture_output=True, text=True)
+    if (r.returncode != 0 or "shard 1/3  finished  2 of 2 runs done, 0 did not complete" not in r.stdout
+            or "4 of 4 runs done in 2 shard folders" not in r.stdout):
+        fail(f"compare status: exit {r.returncode}\n{r.stdout}{r.stderr}")
     compare(scenario, "--shard", "0/3", expect=2)
     compare(scenario, "--shard", "1/0", expect=2)
 
