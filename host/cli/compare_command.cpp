@@ -324,7 +324,8 @@ int submit_to_slurm(const CompareArgs& a) {
   write_text_file(out / "slurm" / "array.sh", array);
   write_text_file(out / "slurm" / "merge.sh", merge);
   auto submit = [&](const std::vector<std::string>& args) {
-    const fs::path answer = out / "slurm" / "sbatch.txt";
+    const fs::path answer = out / "slurm" / ("sbatch-" + fs::path(args.back()).stem().string() + ".txt");
+    fs::remove(answer, ec);
     if (firmware::run_program(args, answer) != 0)
       throw Error(fmt::format("sbatch failed: {}", firmware::tail_of(answer, 5)));
     std::string id = read_text_file(answer).value_or("");

@@ -76,3 +76,10 @@ foreach(tool bash env mktemp wc cat rm grep)
   file(CREATE_LINK "${tool_${tool}}" "${no_sbatch}/${tool}" SYMBOLIC)
 endforeach()
 set_tests_properties(compare.slurm_without_sbatch PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH=;PATH=${no_sbatch}")
+
+# compare --slurm against a real one-node Slurm the script sets up (SKIP, exit 77, where Slurm
+# cannot start here); one at a time: its daemons take fixed ports.
+add_test(NAME compare.slurm_cluster COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster.sh"
+  $<TARGET_FILE:gnclab> "${CMAKE_CURRENT_BINARY_DIR}/out/slurm_cluster" WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+set_tests_properties(compare.slurm_cluster PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH=" SKIP_RETURN_CODE 77
+  RESOURCE_LOCK slurm_ports TIMEOUT 300)
