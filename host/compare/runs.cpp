@@ -4,6 +4,7 @@
 #include <csignal>
 #include <charconv>
 #include <fmt/format.h>
+#include <gnu/libc-version.h>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -76,6 +77,22 @@ json::Json log_json(const Plan& plan, const RunOutcome& run, bool has_result) {
   return log_record(log_file(run.folder, output));
 }
 
+// The machine a run flew on, for telling results of different nodes apart (glibc's maths may
+// round differently between CPUs and libm versions): the CPU model and the C library.
+json::Json host_record() {
+  static const json::Json record = [] {
+    std::string cpu = "unknown";
+    std::ifstream in("/proc/cpuinfo");
+    for (std::string line; std::getline(in, line);)
+      if (line.starts_with("model name")) {
+        cpu = line.substr(line.find(':') + 2);
+        break;
+      }
+    return json::Json{{"cpu", cpu}, {"libc", fmt::format("glibc {}", gnu_get_libc_version())}};
+  }();
+  return record;
+}
+
 // metrics.json of one run: the fields of `gnclab run`'s metrics.json plus the variant, the
 // outcome, the seed's draw, the log's record and the file's checksum. `result` is null for a
 // run that gave no result.
@@ -100,6 +117,7 @@ void write_metrics_json(const fs::path& file, const Plan& plan, const RunOutcome
       {"draw", std::move(draw_json)},
       {"plugin_messages", result ? json::Json(result->plugin_warnings) : json::Json::array()},
       {"log", log_json(plan, run, result != nullptr)},
+      {"host", host_record()},
       {"metrics", run::figures_json(run.figures)}};
   json::Json with_integrity = doc;
   with_integrity["integrity"] = integrity_of(doc);

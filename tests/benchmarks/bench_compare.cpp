@@ -16,6 +16,7 @@
 #include <memory>
 #include <string>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "compare/monte_carlo.hpp"
 #include "compare/plan.hpp"
 #include "compare/runs.hpp"
+#include "compare/summary.hpp"
 #include "run/csv_log.hpp"
 #include "run/simulation.hpp"
 
@@ -94,7 +96,7 @@ int main(int argc, char** argv) {
   fmt::print("{} Monte Carlo runs of the demo ({} s each) at each of --jobs 1 and 2, {} written to "
              "{}, in {} alternating rounds\n",
              runs, flown_s, log ? "logs" : "metrics.json only", out.string(), rounds);
-  double wall_s[3] = {}, cpu_s[3] = {}, thread_wall_s[3] = {};
+  double wall_s[3] = {}, cpu_s[3] = {}, thread_wall_s[3] = {}, shards_wall_s = 0, merge_s = 0;
   std::size_t completed[3] = {};
   for (std::size_t r = 0; r < rounds; ++r) {
     gnc::compare::Plan round = plan;
@@ -117,6 +119,26 @@ int main(int argc, char** argv) {
       cpu_s[jobs] += children_cpu_s() - cpu_start_s;
       for (const auto& o : outcomes) completed[jobs] += o.outcome == gnc::compare::Outcome::completed;
     }
+    // The same runs as two shards at --jobs 1 each, side by side (two processes, as two
+    // `compare --shard K/2` would be), then the merge's reading and summarising of every run.
+    fs::remove_all(out);
+    const auto start = Clock::now();
+    pid_t shard_pids[2];
+    for (std::size_t k = 0; k < 2; ++k)
+      if ((shard_pids[k] = ::fork()) == 0) {
+        gnc::compare::run_plan(round, out / fmt::format("shard{}", k + 1), {1, 120, {}}, nullptr, false, {k, 2});
+        ::_exit(0);
+      }
+    for (const pid_t pid : shard_pids) ::waitpid(pid, nullptr, 0);
+    shards_wall_s += seconds_since(start);
+    const auto merge_start = Clock::now();
+    std::vector<gnc::compare::RunOutcome> merged;
+    for (std::size_t k = 0; k < 2; ++k)
+      for (gnc::compare::RunOutcome& run : gnc::compare::plan_runs(round, out / fmt::format("shard{}", k + 1), {k, 2}))
+        if (gnc::compare::read_flown_run(run)) merged.push_back(std::move(run));
+    const gnc::compare::Summary summary = gnc::compare::summarize({round.variants.front().name}, merged);
+    gnc::compare::write_summary_files(out, summary, round, merged);
+    merge_s += seconds_since(merge_start);
   }
   for (unsigned jobs : {1u, 2u})
     fmt::print("  --jobs {}: {:7.2f} s  {:6.1f} runs/s  ({} of {} completed; {:.1f} ms CPU per run, "
@@ -131,6 +153,11 @@ int main(int argc, char** argv) {
              machine, 100 * scaling / machine);
   fmt::print("  {} x {} s runs at 2 jobs: {:.1f} s (target <= 60 s for 1000 x 60 s)\n", runs,
              flown_s, wall_s[2]);
+  fmt::print("  two shards at --jobs 1 each, side by side: {:.2f} s against {:.2f} s unsharded at --jobs 2 "
+             "({:+.1f} %)\n", shards_wall_s, wall_s[2], 100 * (shards_wall_s / wall_s[2] - 1));
+  fmt::print("  merge (read every run's metrics.json, summarise, write the tables): {:.3f} s for {} runs, "
+             "{:.0f} us per run ({:.1f} % of the runs' time at --jobs 2; `--runs 10000` for 10,000 runs)\n",
+             merge_s, runs, merge_s / double(runs) * 1e6, 100 * merge_s / wall_s[2]);
   if (!keep) fs::remove_all(out);
   return 0;
 }
