@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <numeric>
 #include <sched.h>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -59,7 +60,16 @@ constexpr double max_timeout_s = 1e6;
 constexpr double default_timeout_s = 120;
 
 // The CPUs this process may run on (its affinity mask: a cluster job's share, not the machine's).
+// The CPUs this process may use: a Slurm task's own count (SLURM_CPUS_PER_TASK: without CPU
+// binding its affinity mask is the whole node), else the affinity mask, else the machine's.
 unsigned usable_cpus() {
+  if (const char* slurm = std::getenv("SLURM_CPUS_PER_TASK")) {
+    unsigned n = 0;
+    const std::string_view text = slurm;
+    if (const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), n);
+        error == std::errc() && end == text.data() + text.size() && n > 0)
+      return n;
+  }
   cpu_set_t set;
   if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return unsigned(CPU_COUNT(&set));
   return std::max(1u, std::thread::hardware_concurrency());

@@ -83,3 +83,9 @@ add_test(NAME compare.slurm_cluster COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/sl
   $<TARGET_FILE:gnclab> "${CMAKE_CURRENT_BINARY_DIR}/out/slurm_cluster" WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
 set_tests_properties(compare.slurm_cluster PROPERTIES ENVIRONMENT "GNC_PLUGIN_PATH=" SKIP_RETURN_CODE 77
   RESOURCE_LOCK slurm_ports TIMEOUT 300)
+
+# --jobs defaults to a Slurm task's CPUs under Slurm.
+add_test(NAME compare.jobs_from_slurm_cpus_per_task COMMAND $<TARGET_FILE:gnclab> compare
+  tests/compare/scenarios/identical.toml --seeds 1 -o "${CMAKE_CURRENT_BINARY_DIR}/out/slurm_cpus")
+set_tests_properties(compare.jobs_from_slurm_cpus_per_task PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+  ENVIRONMENT "GNC_PLUGIN_PATH=;SLURM_CPUS_PER_TASK=3" PASS_REGULAR_EXPRESSION "2 runs, 3 at a time")
