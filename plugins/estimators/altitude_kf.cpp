@@ -58,8 +58,8 @@ class AltitudeKf {
     gravity_m_s2_ = in.vehicle.gravity_m_s2;
     innovation_baro_ = in.host.signal("innovation_baro", "m");
     innovation_range_ = in.host.signal("innovation_range", "m");
-    variance_[0] = in.host.signal("var_h", "m^2");
-    variance_[1] = in.host.signal("var_h_dot", "m^2/s^2");
+    variance_[0] = in.host.signal("var_z", "m^2");
+    variance_[1] = in.host.signal("var_vz", "m^2/s^2");
     variance_[2] = in.host.signal("var_baro_offset", "m^2");
     baro_offset_ = in.host.signal("baro_offset", "m");
     reset();

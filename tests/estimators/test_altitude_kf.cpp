@@ -68,8 +68,8 @@ void check_against_reference(const Instance& filter, const gnc_state& estimate,
   check_close(-double(estimate.pos_I_m[2]), r.x(0));
   check_close(-double(estimate.vel_I_m_s[2]), r.x(1));
   check_close(filter.host.signal("baro_offset"), r.x(2));
-  check_close(filter.host.signal("var_h"), r.P(0, 0));
-  check_close(filter.host.signal("var_h_dot"), r.P(1, 1));
+  check_close(filter.host.signal("var_z"), r.P(0, 0));
+  check_close(filter.host.signal("var_vz"), r.P(1, 1));
   check_close(filter.host.signal("var_baro_offset"), r.P(2, 2));
 }
 
@@ -174,12 +174,12 @@ TEST_CASE("estimators: altitude_kf ignores stale and invalid readings") {
     reference_predict(reference, 0.0);
   }
   CHECK(std::fabs(estimate.pos_I_m[2]) < 1e-6f);  // 1 m readings did not enter
-  check_close(filter.host.signal("var_h"), reference.P(0, 0));
+  check_close(filter.host.signal("var_z"), reference.P(0, 0));
   check_close(filter.host.signal("var_baro_offset"), reference.P(2, 2));
   // Zero dt: no prediction, no update.
-  const float variance = filter.host.signal("var_h");
+  const float variance = filter.host.signal("var_z");
   filter.step(at_rest(0.0, 0.0, 0.0, 1.0), estimate, 0.0f);
-  CHECK(filter.host.signal("var_h") == variance);
+  CHECK(filter.host.signal("var_z") == variance);
 }
 
 TEST_CASE("estimators: altitude_kf writes exactly z and vz") {
