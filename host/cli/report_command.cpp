@@ -16,9 +16,10 @@ namespace fs = std::filesystem;
 
 constexpr const char* report_description = R"(Writes one self-contained HTML file (default RUN_DIR/report.html) from the output folder of
 'gnclab run': the run's status and metrics (metrics.json), the thesis's plots of its log (log.ulg, or log.csv)
-(position, XY trajectory, velocity, attitude, angular rate, estimation error, control and
-motor output; truth, estimate, reference), the tracking error, the sensor readings, the flight
-mode (recovery and shutdown shaded on every chart), the plugin debug signals and the scenario
+(position, the trajectory from above and from two sides, velocity, attitude, angular rate,
+estimation error with +-3 sigma where a filter declares its variances, control and motor output;
+truth, estimate, reference), the tracking error, the sensor readings, the flight mode and faults
+(recovery, shutdown and fault windows shaded on every chart), the plugin debug signals and the scenario
 text when the scenario file is still where the run read it.
 The file opens from disk without network: drag to zoom, double-click to reset, click a legend
 entry to hide or show a curve, save a chart as PNG or its data as CSV. Several RUN_DIRs (a run

@@ -16,6 +16,7 @@ struct SignalSpec {
   std::string minus_column;  // empty: none
   double scale = 1;
   bool wrap_angle = false;
+  bool square_root = false;  // scale * sqrt(column): a standard deviation from a variance
 };
 
 struct SeriesSpec {
@@ -30,6 +31,9 @@ struct ChartSpec {
   std::string title;
   std::string unit;
   bool xy = false;
+  // XY charts: what the axes show, "<direction>: <quantity> [m]"; the series' signal is drawn
+  // up (vertical), its signal_y across (horizontal).
+  std::string horizontal, vertical;
   std::vector<SeriesSpec> series;
 };
 
@@ -42,6 +46,11 @@ struct Layout {
   std::vector<SignalSpec> signals;
   std::vector<SectionSpec> sections;
 };
+
+// The debug-signal column that declares the variance of a state field (plugin_api/README.md):
+// "<slot>.var_<field>_<unit squared>", e.g. "navigation[1].var_z_m^2" for z_m; the last such
+// column (the last estimator of the chain to declare it); empty when none does.
+std::string variance_column(const std::vector<std::string>& columns, const std::string& state_column);
 
 // Every chart the columns allow (the union of the columns of the runs drawn).
 Layout make_layout(const std::vector<std::string>& columns);

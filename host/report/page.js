@@ -175,11 +175,24 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     return windows.map(([m, from, to]) => [m, from, to]);
   })();
   const modeShade = {2: "rgba(255, 165, 0, 0.15)", 3: "rgba(120, 120, 120, 0.2)"};
+  // The scenario's fault windows, [from, to] in s at the log's full rate (report.cpp): shaded
+  // red when every group flew the same ones (one run, or an overlay of run, SITL and PIL).
+  const faultWindows = (() => {
+    if (report.band || !groups.length) return [];
+    const first = JSON.stringify(groups[0].faults || []);
+    return groups.every(g => JSON.stringify(g.faults || []) === first) ? groups[0].faults || [] : [];
+  })();
+  const faultShade = "rgba(214, 39, 40, 0.14)";
   function shadeModes(u) {
     const {top, height} = u.bbox;
     for (const [m, from, to] of modeWindows) {
       const a = u.valToPos(from, "x", true), b = u.valToPos(to, "x", true);
       u.ctx.fillStyle = modeShade[m];
+      u.ctx.fillRect(a, top, Math.max(b - a, 1), height);
+    }
+    for (const [from, to] of faultWindows) {
+      const a = u.valToPos(from, "x", true), b = u.valToPos(to, "x", true);
+      u.ctx.fillStyle = faultShade;
       u.ctx.fillRect(a, top, Math.max(b - a, 1), height);
     }
   }
@@ -192,6 +205,21 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       for (const s of chart.series) {
         const d = group.data[s.signal];
         if (!d || !drawn(s, g)) continue;
+        if (s.kind === "bound") {
+          // +-3 sigma around zero error: the filter's own claim of how far off it may be.
+          const up = values(d), down = up.map(v => v == null ? null : -v);
+          const stroke = single ? "#555555" : palette[g % palette.length];
+          table.push(up, down);
+          series.push({label: `${single ? "" : groupName(g) + " "}+${s.label}`, class: "bound",
+                       value: (u, v) => number(v), stroke: stroke + "99", width: 1, dash: [4, 2]},
+                      {label: `${single ? "" : groupName(g) + " "}-${s.label}`, class: "band-edge",
+                       value: (u, v) => number(v), stroke: stroke + "99", width: 1, dash: [4, 2]});
+          bands.push({series: [series.length - 2, series.length - 1], fill: stroke + "1a"});
+          edges[series.length - 2] = [series.length - 1];
+          mine.push(up, down);
+          el.dataset.sigmaBounds = String(+(el.dataset.sigmaBounds || 0) + 1);
+          continue;
+        }
         const st = style(s, g);
         table.push(values(d));
         series.push({label: label(s, group, g), value: (u, v) => number(v), ...st});
@@ -247,6 +275,7 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       }], drawClear: [shadeModes], draw: [u => recordAxes(u, el)]},
     }, tables.length === 1 ? tables[0] : uPlot.join(tables), el), chart.id);
     el.dataset.modeWindows = JSON.stringify(modeWindows);
+    el.dataset.faultWindows = JSON.stringify(faultWindows);
   }
 
   // Straight segments in data order: uPlot's line path assumes x sorted, a trajectory is not.
@@ -288,8 +317,10 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     u.root.parentElement.dataset.timeMarks = JSON.stringify(marks);
   }
 
-  // Seen from above with z down: north (x) up, east (y) to the right of it, and the same metres
-  // per pixel both ways (the mirror image, x to the right and y up, is the view from below).
+  // A projection with the same metres per pixel both ways. Seen from above with z down: north (x)
+  // up, east (y) to the right of it (the mirror image, x to the right and y up, is the view from
+  // below); the side views have the height (-z) up. A series' signal is drawn up, its signal_y
+  // across; the chart's horizontal and vertical name them.
   function xyChart(el, chart) {
     const series = [{}], data = [null];
     let lo = [Infinity, Infinity], hi = [-Infinity, -Infinity], labelled = null;  // [east, north]
@@ -348,12 +379,12 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       const half = perPixel * (a === 0 ? w : h) / 2, mid = (lo[a] + hi[a]) / 2;
       return [mid - half, mid + half];
     };
-    const size = Math.min(el.parentElement.clientWidth, 560);
+    const size = Math.min(el.clientWidth || el.parentElement.clientWidth, 560);
     exportable(el, new uPlot({
       mode: 2, width: size, height: size, title, series, legend: {live: false},
       scales: {x: {time: false, range: u => equal(u, 0)}, y: {range: u => equal(u, 1)}},
-      axes: [{label: "east: y [m]", labelSize: 20, values: ticks},
-             {label: "north: x [m]", labelSize: 20, size: axisSize, values: ticks}],
+      axes: [{label: chart.horizontal, labelSize: 20, values: ticks},
+             {label: chart.vertical, labelSize: 20, size: axisSize, values: ticks}],
       hooks: {
         draw: [u => labelled && timeLabels(u, ...labelled), u => recordAxes(u, el)],
         // The first ranges were taken before the axes had their sizes: once more, with the
@@ -362,8 +393,9 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       },
     }, data, el), chart.id);
     el.dataset.references = String(referenceCount);
-    el.dataset.horizontal = "east";
-    el.dataset.vertical = "north";
+    // The directions, for the browser test: "east", "north", "up".
+    el.dataset.horizontal = chart.horizontal.split(":")[0];
+    el.dataset.vertical = chart.vertical.split(":")[0];
   }
 
   // The full names behind V1, V2, ...: one table above the charts, in the curves' colours.

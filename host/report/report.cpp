@@ -1,6 +1,7 @@
 #include "report/report.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -77,14 +78,37 @@ std::vector<Group> drawn_groups(const std::vector<ReportRun>& runs) {
   return groups;
 }
 
+// How many of the scenario's faults are active at each of the table's ticks, from the log's
+// fault topic (written at each change, seen at the flight tick); empty without the topic.
+std::vector<double> faults_active(const ulog::Log& log, const ulog::FlightTable& table) {
+  const ulog::Topic* fault = log.topic("fault");
+  if (!fault || table.columns.empty()) return {};
+  const ulog::Field *t_s = fault->field("t_s"), *index = fault->field("index"), *active = fault->field("active");
+  if (!t_s || !index || !active) return {};
+  std::map<double, bool> state;  // by fault index
+  std::vector<double> out(table.rows());
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < table.rows(); ++k) {
+    const double t = table.values[k * table.columns.size()];  // t_s is the table's first column
+    for (; next < fault->count() && fault->value(next, *t_s) <= t; ++next)
+      state[fault->value(next, *index)] = fault->value(next, *active) != 0;
+    out[k] = double(std::count_if(state.begin(), state.end(), [](const auto& f) { return f.second; }));
+  }
+  return out;
+}
+
 // A run's flight-tick rows: log.csv streamed, or log.ulg's flight-tick table (log/export.hpp),
-// whose columns and values are those of the CSV log.
+// whose columns and values are those of the CSV log, and a column "faults_active" from its
+// fault topic.
 class LogRows {
  public:
   explicit LogRows(const fs::path& log) {
     if (log.extension() == ".ulg" || log.extension() == ".partial") {
-      table_ = ulog::flight_table(ulog::read(log));
+      const ulog::Log l = ulog::read(log);
+      table_ = ulog::flight_table(l);
       for (const run::Column& c : table_.columns) columns_.push_back(c.name);
+      faults_ = faults_active(l, table_);
+      if (!faults_.empty()) columns_.push_back("faults_active");
     } else {
       csv_.emplace(log);
       columns_ = csv_->columns();
@@ -94,14 +118,18 @@ class LogRows {
   bool next(std::vector<double>& row) {
     if (csv_) return csv_->next(row);
     if (next_ >= table_.rows()) return false;
-    const double* at = table_.values.data() + next_++ * columns_.size();
-    row.assign(at, at + columns_.size());
+    const std::size_t width = table_.columns.size();
+    const double* at = table_.values.data() + next_ * width;
+    row.assign(at, at + width);
+    if (!faults_.empty()) row.push_back(faults_[next_]);
+    ++next_;
     return true;
   }
 
  private:
   std::optional<CsvReader> csv_;
   ulog::FlightTable table_;
+  std::vector<double> faults_;
   std::size_t next_ = 0;
   std::vector<std::string> columns_;
 };
@@ -121,6 +149,7 @@ struct Source {
   int column = -1, minus = -1;
   double scale = 1;
   bool wrap_angle = false;
+  bool square_root = false;
 };
 
 class RunReader {
@@ -131,9 +160,11 @@ class RunReader {
     for (std::size_t i = 0; i < reader_.columns().size(); ++i) index.emplace(reader_.columns()[i], int(i));
     auto find = [&](const std::string& name) { return index.count(name) ? index[name] : -1; };
     time_ = find("t_s");
+    faults_ = find("faults_active");
     if (time_ < 0) throw Error(fmt::format("{}:1: no 't_s' column; is this a gnclab log?", log.string()));
     for (const SignalSpec& s : signals) {
-      Source src{find(s.column), s.minus_column.empty() ? -1 : find(s.minus_column), s.scale, s.wrap_angle};
+      Source src{find(s.column), s.minus_column.empty() ? -1 : find(s.minus_column), s.scale, s.wrap_angle,
+                 s.square_root};
       if (!s.minus_column.empty() && src.minus < 0) src.column = -1;
       sources_.push_back(src);
     }
@@ -151,15 +182,26 @@ class RunReader {
       }
       double v = row_[std::size_t(s.column)] - (s.minus < 0 ? 0 : row_[std::size_t(s.minus)]);
       if (s.wrap_angle) v = std::remainder(v, 2 * std::numbers::pi);
+      if (s.square_root) v = std::sqrt(v);
       values_[i] = s.scale * v;
     }
+    // Fault windows at the full rate: from the first tick a fault is active to the first it
+    // is not (or the log's last tick).
+    const bool active = faults_ >= 0 && row_[std::size_t(faults_)] > 0;
+    if (active && !in_fault_) fault_windows_.push_back({t, t});
+    if (active || in_fault_) fault_windows_.back()[1] = t;
+    in_fault_ = active;
     return true;
   }
   const double* values() const { return values_.data(); }
+  // [from, to] in s of each span of ticks with a scenario fault active.
+  const std::vector<std::array<double, 2>>& fault_windows() const { return fault_windows_; }
 
  private:
   LogRows reader_;
-  int time_ = -1;
+  int time_ = -1, faults_ = -1;
+  bool in_fault_ = false;
+  std::vector<std::array<double, 2>> fault_windows_;
   std::vector<Source> sources_;
   std::vector<double> row_, values_;
 };
@@ -171,6 +213,7 @@ struct GroupData {
   std::vector<std::vector<double>> lines;  // one run per group: [signal][point]
   std::vector<Band> bands;                 // otherwise: [signal]
   std::vector<std::pair<uint64_t, Decimated>> traces;  // and a few runs' own curves, by seed
+  std::vector<std::array<double, 2>> fault_windows;    // one run per group: its fault windows
 };
 
 // Monte Carlo: at most this many runs drawn as thin traces over all groups (the median and
@@ -198,7 +241,7 @@ GroupData line_data(const Group& group, const std::vector<SignalSpec>& signals) 
       decimator.emplace(signals.size(), TimeBins(t, log_end_time(run.log_csv).value_or(t), display_bins));
     decimator->add(t, reader.values());
   }
-  GroupData data{group.name, 1, {}, {}, {}, {}};
+  GroupData data{group.name, 1, {}, {}, {}, {}, reader.fault_windows()};
   if (!decimator) {
     data.lines.resize(signals.size());
     return data;
@@ -229,7 +272,7 @@ GroupData band_data(const Group& group, const std::vector<SignalSpec>& signals, 
     if (means) trace_data.emplace_back(run->seed, means->finish());
   }
   Bands bands = accumulator.finish();
-  return {group.name, group.runs.size(), std::move(bands.t), {}, std::move(bands.signals), std::move(trace_data)};
+  return {group.name, group.runs.size(), std::move(bands.t), {}, std::move(bands.signals), std::move(trace_data), {}};
 }
 
 bool any_value(const std::vector<double>& v, bool nonzero) {
@@ -262,8 +305,11 @@ std::string data_json(const Layout& layout, const std::vector<SignalSpec>& signa
   bool first = true;
   for (const SectionSpec& section : layout.sections) {
     for (const ChartSpec& c : section.charts) {
-      out += fmt::format("{}{{\"id\":{},\"title\":{},\"unit\":{},\"xy\":{},\"series\":[", first ? "" : ",",
+      out += fmt::format("{}{{\"id\":{},\"title\":{},\"unit\":{},\"xy\":{},", first ? "" : ",",
                          json::quote(c.id), json::quote(c.title), json::quote(c.unit), c.xy);
+      if (c.xy)
+        out += fmt::format("\"horizontal\":{},\"vertical\":{},", json::quote(c.horizontal), json::quote(c.vertical));
+      out += "\"series\":[";
       first = false;
       for (std::size_t i = 0; i < c.series.size(); ++i) {
         const SeriesSpec& s = c.series[i];
@@ -279,6 +325,13 @@ std::string data_json(const Layout& layout, const std::vector<SignalSpec>& signa
   for (std::size_t g = 0; g < groups.size(); ++g) {
     out += fmt::format("{}{{\"name\":{},\"runs\":{},\"t\":", g ? "," : "", json::quote(groups[g].name), groups[g].runs);
     append_numbers(out, groups[g].t, time_digits);
+    if (!groups[g].fault_windows.empty()) {
+      out += ",\"faults\":[";
+      for (std::size_t w = 0; w < groups[g].fault_windows.size(); ++w)
+        out += fmt::format("{}[{:.{}g},{:.{}g}]", w ? "," : "", groups[g].fault_windows[w][0], time_digits,
+                           groups[g].fault_windows[w][1], time_digits);
+      out += ']';
+    }
     out += ",\"data\":{";
     bool first_signal = true;
     for (std::size_t i = 0; i < signals.size(); ++i) {
@@ -524,6 +577,7 @@ void write_report(const ReportInput& input, const fs::path& html_file) {
   }
   prune(layout, [&](const std::string& key) {
     if (key.starts_with("err.") && !kept.count("est." + key.substr(4))) return false;
+    if (key.starts_with("sigma3.") && !kept.count("est." + key.substr(7))) return false;
     return kept.count(key) > 0;
   });
 

@@ -6,6 +6,7 @@
 
 #include "common/error.hpp"
 #include "report/cdf.hpp"
+#include "report/layout.hpp"
 #include "report/report.hpp"
 #include "test_files.hpp"
 
@@ -290,4 +291,85 @@ TEST_CASE("report: the runs drawn as traces are the same in the page and for the
   CHECK(std::find(traced.begin(), traced.end(), 99) != traced.end());  // ...and b's last (seed 100)
   CHECK(std::find(traced.begin(), traced.end(), 4) == traced.end());
   CHECK(traced_runs({runs[0], runs[1]}).empty());  // one run per group: no traces
+}
+
+namespace {
+
+// The columns of test_files.hpp's log and `extra`, each row value(column, t) at 100 Hz.
+void write_log_with(const std::filesystem::path& file, int rows, const std::vector<std::string>& extra,
+                    const std::function<double(const std::string&, double)>& value) {
+  std::vector<std::string> columns = log_columns();
+  columns.insert(columns.end(), extra.begin(), extra.end());
+  std::ofstream out(file);
+  for (std::size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << columns[i];
+  out << '\n';
+  for (int r = 0; r < rows; ++r)
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      out << (i ? "," : "") << (i == 0 ? r * 0.01 : i == 1 ? r : value(columns[i], r * 0.01)) << (i + 1 == columns.size() ? "\n" : "");
+}
+
+}  // namespace
+
+TEST_CASE("report: a variance signal var_<field> in the field's unit squared is the state's") {
+  const std::vector<std::string> columns = {"t_s", "z_m", "navigation.var_z_m", "navigation.var_z_m^2",
+                                            "navigation[2].var_vz_m^2/s^2", "att.var_phi_rad^2", "var_x_m^2"};
+  CHECK(variance_column(columns, "z_m") == "navigation.var_z_m^2");  // not var_z_m: a unit of m
+  CHECK(variance_column(columns, "vz_m_s") == "navigation[2].var_vz_m^2/s^2");
+  CHECK(variance_column(columns, "phi_rad") == "att.var_phi_rad^2");
+  CHECK(variance_column(columns, "x_m").empty());  // no slot: not a debug signal
+  CHECK(variance_column(columns, "p_rad_s").empty());
+  // Two estimators declaring one: the chain's last writes the estimate.
+  CHECK(variance_column({"a.var_y_m^2", "b.var_y_m^2"}, "y_m") == "b.var_y_m^2");
+}
+
+TEST_CASE("report: the estimation error is estimate - truth with 3 sqrt(var) around it where declared") {
+  const auto dir = scratch("page_sigma");
+  // The height estimate 1 cm high; var_z 0.01 m^2 (3 sigma 0.3 m), var_phi 1e-4 rad^2 (3 sigma
+  // 0.03 rad = 1.71887 deg).
+  write_log_with(dir / "log.csv", 50, {"nav.var_z_m^2", "nav.var_phi_rad^2"}, [](const std::string& c, double) {
+    if (c == "z_m") return -1.0;
+    if (c == "est_z_m") return -1.01;
+    if (c == "est_phi_rad" || c == "est_x_m") return 0.001;
+    if (c == "nav.var_z_m^2") return 0.01;
+    if (c == "nav.var_phi_rad^2") return 1e-4;
+    return 0.0;
+  });
+  write_report({"t", "", "", {{"run", 1, dir / "log.csv", "", "completed", ""}}, {}}, dir / "report.html");
+  const std::string html = read_text(dir / "report.html");
+  CHECK(contains(html, "Estimation error (estimate - truth)"));
+  CHECK(contains(html, "\"err.height\":[0.01,0.01,"));  // 1.01 - 1: the estimate is higher
+  CHECK(contains(html, "\"err.x\":[0.001,"));
+  CHECK(contains(html, "\"sigma3.height\":[0.3,0.3,"));
+  CHECK(contains(html, "\"sigma3.roll\":[1.71887,"));
+  CHECK(!contains(html, "\"sigma3.x\""));  // no var_x declared: no band
+  CHECK(contains(html, "{\"signal\":\"sigma3.height\",\"signal_y\":\"\",\"label\":\"3 sigma\",\"kind\":\"bound\"}"));
+}
+
+TEST_CASE("report: the three trajectory projections, each with its axes' directions") {
+  const auto dir = scratch("page_projections");
+  write_log(dir / "log.csv", 50, [](const std::string& c, double t) { return hover(c, t, true, 0); });
+  write_report({"t", "", "", {{"run", 1, dir / "log.csv", "", "completed", ""}}, {}}, dir / "report.html");
+  const std::string html = read_text(dir / "report.html");
+  CHECK(contains(html, "\"id\":\"trajectory_xy\",\"title\":\"x-y, seen from above\",\"unit\":\"m\",\"xy\":true,"
+                       "\"horizontal\":\"east: y [m]\",\"vertical\":\"north: x [m]\","
+                       "\"series\":[{\"signal\":\"x\",\"signal_y\":\"y\""));
+  CHECK(contains(html, "\"id\":\"trajectory_xz\",\"title\":\"x-z, seen from the east\",\"unit\":\"m\",\"xy\":true,"
+                       "\"horizontal\":\"north: x [m]\",\"vertical\":\"up: -z [m]\","
+                       "\"series\":[{\"signal\":\"height\",\"signal_y\":\"x\""));
+  CHECK(contains(html, "\"id\":\"trajectory_yz\",\"title\":\"y-z, seen from the south\",\"unit\":\"m\",\"xy\":true,"
+                       "\"horizontal\":\"east: y [m]\",\"vertical\":\"up: -z [m]\","
+                       "\"series\":[{\"signal\":\"height\",\"signal_y\":\"y\""));
+}
+
+TEST_CASE("report: a fault window spans the ticks with a fault active, at the log's full rate") {
+  const auto dir = scratch("page_faults");
+  // Active from tick 20 (0.2 s) to tick 29; inactive again at 0.3 s; a second from 0.45 s on.
+  write_log_with(dir / "log.csv", 50, {"faults_active"}, [](const std::string& c, double t) {
+    if (c != "faults_active") return 0.0;
+    return (t > 0.195 && t < 0.295) || t > 0.445 ? 1.0 : 0.0;
+  });
+  write_report({"t", "", "", {{"run", 1, dir / "log.csv", "", "completed", ""}}, {}}, dir / "report.html");
+  const std::string html = read_text(dir / "report.html");
+  CHECK(contains(html, "\"faults\":[[0.2,0.3],[0.45,0.49]]"));
+  CHECK(contains(html, "id=\"chart-faults\""));
 }
