@@ -182,7 +182,9 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
     const first = JSON.stringify(groups[0].faults || []);
     return groups.every(g => JSON.stringify(g.faults || []) === first) ? groups[0].faults || [] : [];
   })();
-  const faultShade = "rgba(214, 39, 40, 0.14)";
+  // A fault window is a red ribbon along the top of the plot with a line at each end: the
+  // recovery and shutdown shades (full height) stay their own colour where they overlap it.
+  const faultShade = "rgba(214, 39, 40, 0.5)", faultEdge = "rgba(214, 39, 40, 0.8)", faultRibbon = 10;
   function shadeModes(u) {
     const {top, height} = u.bbox;
     for (const [m, from, to] of modeWindows) {
@@ -190,10 +192,13 @@ window.addEventListener("error", e => { document.body.dataset.error = e.message;
       u.ctx.fillStyle = modeShade[m];
       u.ctx.fillRect(a, top, Math.max(b - a, 1), height);
     }
+    const r = devicePixelRatio;
     for (const [from, to] of faultWindows) {
       const a = u.valToPos(from, "x", true), b = u.valToPos(to, "x", true);
       u.ctx.fillStyle = faultShade;
-      u.ctx.fillRect(a, top, Math.max(b - a, 1), height);
+      u.ctx.fillRect(a, top, Math.max(b - a, 1), faultRibbon * r);
+      u.ctx.fillStyle = faultEdge;
+      for (const x of [a, b]) u.ctx.fillRect(x - r / 2, top, r, height);
     }
   }
 

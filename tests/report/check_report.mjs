@@ -19,6 +19,10 @@
 //       where it differs (x), one shared where not (y)
 //   node check_report.mjs modes REPORT.html LOG.csv                a run that recovered, then shut
 //       down: the mode chart, and the log's recovery and shutdown windows shaded on the charts
+//   node check_report.mjs faults REPORT.html LOG.csv SCENARIO.toml   a run with [[fault]]s: each
+//       fault's window, start_s to end_s as the scenario gives them, shaded red on the time charts
+//   node check_report.mjs sigma REPORT.html LOG.csv                 a run with the Kalman filters:
+//       the estimation errors' +-3 sigma band is 3 sqrt(var) of the variance signals in the log
 //   node check_report.mjs overlay REPORT.html NAME...              gnclab report of several run
 //       folders: each a group on the charts (its truth in the legend), a metrics column and a
 //       runs-table row each, whose links open files that exist
@@ -143,15 +147,34 @@ async function checkCharts(page, file) {
   return all;
 }
 
-// The x-y view seen from above with z down: north up, east right, a metre as long across as up.
-function checkXy(file, xy) {
-  if (!xy) return problem(file, "no x-y chart");
-  if (xy.horizontal !== "east" || xy.vertical !== "north" || xy.axis0Grows !== "right" || xy.axis1Grows !== "up")
-    problem(file, `x-y view: horizontal ${xy.horizontal} growing ${xy.axis0Grows}, vertical ${xy.vertical} growing ${xy.axis1Grows}`);
+// A trajectory projection, a metre as long across as up: seen from above with z down (x-y:
+// north up, east right), from the east (x-z: north right, height up), from the south (y-z:
+// east right, height up).
+const projections = {trajectory_xy: ["east", "north"], trajectory_xz: ["north", "up"], trajectory_yz: ["east", "up"]};
+function checkXy(file, xy, name = "trajectory_xy") {
+  if (!xy) return problem(file, `no ${name} chart`);
+  const [across, up] = projections[name];
+  if (xy.horizontal !== across || xy.vertical !== up || xy.axis0Grows !== "right" || xy.axis1Grows !== "up")
+    problem(file, `${name}: horizontal ${xy.horizontal} growing ${xy.axis0Grows}, vertical ${xy.vertical} growing ${xy.axis1Grows}`);
   const east = (xy.axis0Max - xy.axis0Min) / xy.plotWidth, north = (xy.axis1Max - xy.axis1Min) / xy.plotHeight;
   if (Math.abs(east / north - 1) > 0.01)  // 1 %: a few pixels over the plot
-    problem(file, `x-y view: ${east.toFixed(5)} m/px east, ${north.toFixed(5)} m/px north: not equal aspect`);
+    problem(file, `${name}: ${east.toFixed(5)} m/px across, ${north.toFixed(5)} m/px up: not equal aspect`);
   return {east, north};
+}
+
+// Each time mark of a projection where the log's truth was at that time, mapped by the drawn
+// scales; returns the marks with the log's position.
+function checkMarks(file, name, chart, scale, truth, across, up) {
+  const marks = JSON.parse(chart.timeMarks || "[]");
+  if (marks.length < 4) problem(file, `${name}: only ${marks.length} time marks`);
+  return marks.map(([t, px, py]) => {
+    const row = truth.reduce((a, b) => Math.abs(b.t - t) < Math.abs(a.t - t) ? b : a);
+    const ex = (row[across] - chart.axis0Min) / scale.east, ey = (chart.axis1Max - row[up]) / scale.north;
+    // Marks sit on the decimated truth (up to one display bin away): 3 px.
+    if (Math.abs(ex - px) > 3 || Math.abs(ey - py) > 3)
+      problem(file, `${name}: the ${t} s mark is at (${px}, ${py}) px, the log puts it at (${ex.toFixed(1)}, ${ey.toFixed(1)})`);
+    return {...row, px, py};
+  });
 }
 
 async function checkRun(file, log, metricsFile) {
@@ -169,20 +192,20 @@ async function checkRun(file, log, metricsFile) {
     if (!all[id]) problem(file, `chart ${id} not drawn`);
   await checkPng(page, file, "position_x");
   await checkPng(page, file, "trajectory_xy");
+  const truth = readCsv(log).map(r => ({t: +r.t_s, north: +r.x_m, east: +r.y_m, up: -r.z_m}));
+  // The side views: the demo climbs to 1 m, so the height's marks go up the page.
+  for (const name of ["trajectory_xz", "trajectory_yz"]) {
+    await checkPng(page, file, name);
+    const side = checkXy(file, all[name], name);
+    if (!side) continue;
+    const marks = checkMarks(file, name, all[name], side, truth, ...projections[name]);
+    const high = marks.reduce((a, b) => b.up > a.up ? b : a, marks[0]);
+    if (marks.length && !(high.up > 0.5 && high.py < marks[0].py - 50))
+      problem(file, `${name}: the climb to ${high?.up} m is not drawn up: ${JSON.stringify([marks[0], high])}`);
+  }
   const xy = all.trajectory_xy, scale = checkXy(file, xy);
   if (!scale) return page;
-  // Each time mark where the log's truth was at that time, mapped by the drawn scales.
-  const truth = readCsv(log).map(r => [+r.t_s, +r.x_m, +r.y_m]);
-  const marks = JSON.parse(xy.timeMarks || "[]");
-  if (marks.length < 4) problem(file, `x-y view: only ${marks.length} time marks`);
-  const drawn = marks.map(([t, px, py]) => {
-    const [, north, east] = truth.reduce((a, b) => Math.abs(b[0] - t) < Math.abs(a[0] - t) ? b : a);
-    const ex = (east - xy.axis0Min) / scale.east, ey = (xy.axis1Max - north) / scale.north;
-    // Marks sit on the decimated truth (up to one display bin away): 3 px.
-    if (Math.abs(ex - px) > 3 || Math.abs(ey - py) > 3)
-      problem(file, `x-y view: the ${t} s mark is at (${px}, ${py}) px, the log puts it at (${ex.toFixed(1)}, ${ey.toFixed(1)})`);
-    return {north, east, px, py};
-  });
+  const drawn = checkMarks(file, "trajectory_xy", xy, scale, truth, "east", "north");
   // The demo flies north to (1, 0), then east to (1, 1): up the page, then to the right.
   if (drawn.length) {
     const nearest = (n, e) => drawn.reduce((a, b) => Math.hypot(b.north - n, b.east - e) < Math.hypot(a.north - n, a.east - e) ? b : a);
@@ -199,7 +222,7 @@ async function checkMonteCarlo(file, runsCsv) {
   for (const name of ["position_x", "position_height", "attitude_roll"])
     if (!(+all[name]?.traces > 0) || !(+all[name]?.bands > 0))
       problem(file, `${name}: ${all[name]?.traces} per-seed traces, ${all[name]?.bands} percentile bands`);
-  checkXy(file, all.trajectory_xy);
+  for (const name of Object.keys(projections)) checkXy(file, all[name], name);
   const runs = readCsv(runsCsv), variants = [...new Set(runs.map(r => r.variant))];
   // CDFs: every variant, over all its runs; each curve tops out at the share of its runs that
   // completed with a value (runs.csv's column: the metric's name and unit), a variant with none
@@ -313,6 +336,95 @@ async function checkModes(file, log) {
   return page;
 }
 
+// How much of a fault's ribbon (the top 10 px of the plot) is red at time t on a chart's canvas.
+async function redColumn(page, chart, id, t) {
+  const px = +chart.plotLeft + (t - +chart.axis0Min) / (+chart.axis0Max - +chart.axis0Min) * +chart.plotWidth;
+  return page.evaluate((id, px, top) => {
+    const ctx = document.querySelector(`#chart-${id} canvas`).getContext("2d"), r = devicePixelRatio;
+    let n = 0, all = 0;
+    for (let y = top + 1; y < top + 9; y += 1, all++) {
+      const [red, green, blue, alpha] = ctx.getImageData(Math.round(px * r), Math.round(y * r), 1, 1).data;
+      if (alpha > 0 && red > green + 100 && red > blue + 100 && green < 100) n++;
+    }
+    return n / all;
+  }, id, px, +chart.plotTop);
+}
+
+// A scenario's [[fault]] windows, [start_s, end_s] (end_s: the run's end when not given).
+function scenarioFaults(scenarioFile, runEnd) {
+  return fs.readFileSync(scenarioFile, "utf8").split(/^\[\[fault\]\]/m).slice(1).map(block => {
+    const body = block.split(/^\[/m)[0], value = key => body.match(new RegExp(`^${key}\\s*=\\s*([-0-9.e+]+)`, "m"))?.[1];
+    return [+value("start_s"), value("end_s") === undefined ? runEnd : +value("end_s")];
+  });
+}
+
+// A run with a scenario fault: every time chart marks the fault's window, from its start_s to
+// its end_s in the scenario (within a flight tick: the fault is seen at the tick), with a red
+// ribbon along the plot's top (the recovery and shutdown shades keep their colours below it).
+async function checkFaults(file, log, scenarioFile) {
+  const page = await open(file);
+  const all = await charts(page);
+  const t = readCsv(log).map(r => +r.t_s), tick = t[1] - t[0];
+  const expected = scenarioFaults(scenarioFile, t[t.length - 1]);
+  if (!expected.length) problem(file, `${scenarioFile} has no [[fault]]`);
+  if (!all.faults) problem(file, "no chart of the active faults");
+  for (const id of ["position_x", "attitude_roll", "motor_1"]) {
+    const c = all[id], drawn = JSON.parse(c?.faultWindows || "[]");
+    if (drawn.length !== expected.length || drawn.some((d, i) => !(d[0] >= expected[i][0] - 1e-9 &&
+        d[0] < expected[i][0] + tick + 1e-9 && Math.abs(d[1] - expected[i][1]) <= tick + 1e-9)))
+      problem(file, `${id} shades faults ${JSON.stringify(drawn)}, the scenario's are ${JSON.stringify(expected)}`);
+  }
+  // Red on the canvas inside the window, none just before it.
+  const c = all.position_x, recovery = JSON.parse(c?.modeWindows || "[]").find(w => w[0] === 2);
+  for (const [from, to] of expected) {
+    // Before the recovery's orange and within it (or the shutdown's grey): the ribbon is on top.
+    for (const inside of [from + 0.25 * (Math.min(to, recovery ? recovery[1] : to) - from), (from + to) / 2]) {
+      const tinted = await redColumn(page, c, "position_x", inside);
+      if (!(tinted >= 0.8)) problem(file, `position_x: the fault ${from}-${to} s is marked ${tinted} at ${inside} s`);
+    }
+    const before = await redColumn(page, c, "position_x", from - 0.5);
+    if (before > 0.1) problem(file, `position_x: red ${before} at ${from - 0.5} s, before the fault ${from}-${to} s`);
+  }
+  return page;
+}
+
+// The estimation error's +-3 sigma band: 3 sqrt(var) of the variance the filter logged, in the
+// chart's unit, around zero: error_height from altitude_kf's var_z, error_x from lateral_kf's var_x.
+async function checkSigma(file, log) {
+  const page = await open(file);
+  const rows = readCsv(log), head = Object.keys(rows[0]);
+  for (const [id, field] of [["error_height", "z"], ["error_x", "x"], ["error_vx", "vx"], ["error_climb", "vz"]]) {
+    const column = head.find(h => h.endsWith(`.var_${field}_${field.startsWith("v") ? "m^2/s^2" : "m^2"}`));
+    if (!column) { problem(file, `the log has no variance of ${field}: ${head.filter(h => h.includes("var_"))}`); continue; }
+    const csv = await page.evaluate(id => document.getElementById(`chart-${id}`).exportCsv(), id);
+    const [names, ...lines] = csv.trim().split("\n").map(l => l.split(","));
+    const plus = names.indexOf("+3 sigma"), minus = names.indexOf("-3 sigma");
+    if (plus < 0 || minus < 0) { problem(file, `${id}: no +-3 sigma columns in ${names}`); continue; }
+    const bound = lines.map(l => +l[plus]), variance = rows.map(r => +r[column]);
+    // The band's extremes are those of the log's variance (min/max decimation keeps each bin's
+    // extremes, and sqrt keeps their order), to the 6 digits the page embeds.
+    const close = (a, b) => Math.abs(a - b) <= 2e-5 * Math.max(1e-6, Math.abs(b));
+    const wanted = [Math.max(...variance), Math.min(...variance)].map(v => 3 * Math.sqrt(v));
+    const got = [Math.max(...bound), Math.min(...bound)];
+    if (!got.every((g, i) => close(g, wanted[i])))
+      problem(file, `${id}: +3 sigma max/min ${got}, 3 sqrt(${column}) of the log ${wanted}`);
+    // Point by point: 3 sqrt of the variance the debug chart draws of the same column, at the
+    // same times (the height's sigma is z's, in m; both charts in m or m/s).
+    const debugId = `debug_${column.replace(/[^A-Za-z0-9]/g, "_")}`;
+    const debugCsv = await page.evaluate(id => document.getElementById(`chart-${id}`)?.exportCsv(), debugId);
+    if (!debugCsv) { problem(file, `no chart ${debugId}`); continue; }
+    const debugLines = debugCsv.trim().split("\n").slice(1).map(l => l.split(","));
+    const mismatch = lines.findIndex((l, j) => l[0] !== debugLines[j]?.[0] ||
+        !close(+l[plus], 3 * Math.sqrt(+debugLines[j][1])));
+    if (debugLines.length !== lines.length || mismatch >= 0)
+      problem(file, `${id}: +3 sigma at row ${mismatch} is ${lines[mismatch]?.[plus]}, 3 sqrt(${debugLines[mismatch]?.[1]}) from ${debugId}`);
+    if (lines.some(l => +l[minus] !== -+l[plus])) problem(file, `${id}: the band is not symmetric about zero`);
+    const d = (await charts(page))[id];
+    if (d?.sigmaBounds !== "1") problem(file, `${id}: ${d?.sigmaBounds} sigma bands drawn`);
+  }
+  return page;
+}
+
 async function checkOverlay(file, names) {
   const page = await open(file);
   const report = await page.evaluate(() => JSON.parse(document.getElementById("report-data").textContent));
@@ -336,7 +448,8 @@ async function checkOverlay(file, names) {
 
 const argv = process.argv.slice(2);
 const checks = {run: [checkRun, 3], "monte-carlo": [checkMonteCarlo, 2], "long-names": [checkLongNames, -1],
-                references: [checkReferences, 1], overlay: [checkOverlay, -1], modes: [checkModes, 2]};
+                references: [checkReferences, 1], overlay: [checkOverlay, -1], modes: [checkModes, 2],
+                faults: [checkFaults, 3], sigma: [checkSigma, 2]};
 try {
   let done = 0;
   while (argv.length) {
