@@ -127,8 +127,12 @@ async function checkCuts(run, whole) {
   const bytes = fs.readFileSync(path.join(run, "log.ulg"));
   const folder = fs.mkdtempSync(path.join(os.tmpdir(), "gnclab-ulog-cut-"));
   const start = dataStart(bytes);
+  // Each cut inside a message: one that lands on a message's first byte (the log's length
+  // decides where a fixed offset falls) moves one byte on.
+  const boundaries = new Set();
+  for (let at = 16; at < bytes.length; at += 3 + bytes[at] + 256 * bytes[at + 1]) boundaries.add(at);
   const cuts = [start + 3, start + 4, start + 1000, Math.floor(bytes.length / 3) + 1, Math.floor(bytes.length / 2) + 3,
-                bytes.length - 1];
+                bytes.length - 1].map(cut => boundaries.has(cut) ? cut + 1 : cut);
   for (const cut of cuts) {
     const file = path.join(folder, `cut_${cut}.ulg`);
     fs.writeFileSync(file, bytes.subarray(0, cut));
