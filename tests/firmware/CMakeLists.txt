@@ -74,7 +74,8 @@ set_tests_properties(firmware.sitl_flies_a_prebuilt_image firmware.sitl_log_equa
 # An installed gnclab builds and flies images with the source and build trees out of the way.
 gnc_firmware_test(installed_gnclab_builds_images_alone bash "${here}/installed_standalone.sh"
   "${CMAKE_BINARY_DIR}" "${PROJECT_SOURCE_DIR}")
-set_tests_properties(firmware.installed_gnclab_builds_images_alone PROPERTIES LABELS pil TIMEOUT 600)
+set_tests_properties(firmware.installed_gnclab_builds_images_alone PROPERTIES LABELS pil TIMEOUT 600
+  SKIP_RETURN_CODE 77)
 # firmware build takes a compare file's variant and seed, as gnclab run does.
 gnc_firmware_test(build_a_variant sh -c "\"$0\" firmware build tests/compare/scenarios/identical.toml --variant b --seed 2 --board sitl -o \"$1\" && test -x \"$1/build-sitl/gnclab_firmware\""
   $<TARGET_FILE:gnclab> "${out}/variant")

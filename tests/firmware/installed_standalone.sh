@@ -3,7 +3,8 @@
 # prefix, check that no installed file names the source or the build tree, then, in a private
 # mount namespace where both trees are covered by empty folders, build a SITL image and fly it,
 # and build and fly a qemu-an386 image under QEMU, with the installed gnclab alone.
-# usage: installed_standalone.sh BUILD_DIR SOURCE_DIR   (as root: unshare -m needs it)
+# usage: installed_standalone.sh BUILD_DIR SOURCE_DIR   (as root: unshare -m needs it; exit 77
+# where no private mount namespace can be had)
 set -euo pipefail
 build=$(cd "$1" && pwd -P) src=$(cd "$2" && pwd -P)
 work=$(mktemp -d)
@@ -16,7 +17,11 @@ if named=$(grep -rlF -e "$src" -e "$build" "$work/prefix"); then
 fi
 cp "$src/scenarios/demo/hover_waypoints.toml" "$work/demo.toml"
 
-if [ "$(id -u)" != 0 ]; then echo "needs root for unshare -m (CI runs as root)"; exit 1; fi
+# Hiding the trees needs a private mount namespace: root, and a kernel or container that allows
+# it. Where it cannot be had the test says SKIP (exit 77) with the reason, never a silent pass.
+if [ "$(id -u)" != 0 ]; then echo "SKIP: needs root for unshare -m (CI runs as root)"; exit 77; fi
+unshare -m sh -c 'mount --make-rprivate / && mount -t tmpfs none /mnt' 2>"$work/unshare.txt" ||
+  { echo "SKIP: no private mount namespace here: $(cat "$work/unshare.txt")"; exit 77; }
 # With the trees covered, anything still reaching into them fails.
 unshare -m bash -euo pipefail -c '
   mount --make-rprivate /
