@@ -6,7 +6,7 @@ add_custom_target(gnclab_version_stamp
     -D "VERSION=${PROJECT_VERSION}" -P "${CMAKE_CURRENT_SOURCE_DIR}/common/version.cmake"
   BYPRODUCTS "${version_cpp}" VERBATIM)
 add_library(gnclab_common STATIC common/suggest.cpp common/json.cpp common/text_file.cpp common/fatal_signal.cpp
-  common/folder_lock.cpp common/content_hash.cpp
+  common/folder_lock.cpp common/content_hash.cpp common/write_fully.cpp
   "${version_cpp}")
 add_dependencies(gnclab_common gnclab_version_stamp)
 target_include_directories(gnclab_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -193,6 +193,8 @@ struct ShardRecord {
   compare::Shard shard;
   std::vector<fs::path> scenarios;
   std::vector<uint64_t> seeds;
+  std::size_t runs = 0;   // the shard's share of the plan
+  bool finished = false;  // written once its last run has ended
 };
 
 ShardRecord read_shard_record(const fs::path& folder) {
@@ -207,7 +209,8 @@ ShardRecord read_shard_record(const fs::path& folder) {
       throw Error(fmt::format("schema_version {} is not {}", doc.at("schema_version").dump(), shard_schema_version));
     ShardRecord r{folder, doc.at("plan_fingerprint").get<std::string>(),
                   {doc.at("shard").get<std::size_t>() - 1, doc.at("of").get<std::size_t>()}, {},
-                  doc.at("seeds").get<std::vector<uint64_t>>()};
+                  doc.at("seeds").get<std::vector<uint64_t>>(), doc.at("runs").get<std::size_t>(),
+                  doc.at("finished").get<bool>()};
     // A relative path as typed where it still names the file from here, else from where it was.
     const fs::path typed_in = doc.at("working_directory").get<std::string>();
     std::error_code ec;
@@ -372,22 +375,23 @@ int status(const std::vector<fs::path>& folders) {
   std::size_t all_done = 0, all_runs = 0;
   for (const fs::path& folder : shards) {
     const ShardRecord r = read_shard_record(folder);
-    const json::Json doc = json::parse(read_text_file(folder / "shard.json").value_or("{}"));
-    const std::size_t runs = doc.value("runs", std::size_t{0});
     std::size_t done = 0, failed = 0;
     for (const fs::directory_entry& v : fs::directory_iterator(folder, ec))
       if (v.is_directory())
         for (const fs::directory_entry& run : fs::directory_iterator(v.path(), ec))
           if (const std::optional<std::string> text = read_text_file(run.path() / "metrics.json")) {
             ++done;
-            if (text->find("\"outcome\": \"completed\"") == std::string::npos) ++failed;
+            try {
+              if (json::parse(*text).value("outcome", "") != "completed") ++failed;
+            } catch (const Error&) {
+              ++failed;  // cut short: its run did not end well
+            }
           }
-    const bool finished = doc.value("finished", false);
-    const char* state = finished ? "finished" : fs::exists(folder / ".gnclab.lock", ec) ? "running" : "stopped";
+    const char* state = r.finished ? "finished" : fs::exists(folder / ".gnclab.lock", ec) ? "running" : "stopped";
     fmt::print("shard {}/{}  {:<8}  {} of {} runs done, {} did not complete  ({})\n", r.shard.index + 1,
-               r.shard.count, state, done, runs, failed, folder.string());
+               r.shard.count, state, done, r.runs, failed, folder.string());
     all_done += done;
-    all_runs += runs;
+    all_runs += r.runs;
   }
   fmt::print("{} of {} runs done in {} shard folders\n", all_done, all_runs, shards.size());
   return exit_codes::ok;

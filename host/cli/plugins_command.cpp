@@ -118,8 +118,8 @@ json::Json default_json(const gnc_param_spec& p) {
   }
 }
 
-// What the library's manifest records ("" for a plugin compiled into gnclab or a library
-// loaded without one).
+// The library's manifest (nullopt for a plugin compiled into gnclab or a library loaded without
+// one): its hashes go into the listing.
 std::optional<plugins::Manifest> manifest_of(const plugins::Plugin& plugin) {
   if (!plugin.library) return std::nullopt;
   try {
@@ -127,15 +127,6 @@ std::optional<plugins::Manifest> manifest_of(const plugins::Plugin& plugin) {
   } catch (const Error&) {
     return std::nullopt;
   }
-}
-std::string library_sha256(const plugins::Plugin& plugin) {
-  const auto m = manifest_of(plugin);
-  const plugins::ManifestTarget* host = m ? m->target("host") : nullptr;
-  return host ? host->sha256 : "";
-}
-std::string sources_sha256(const plugins::Plugin& plugin) {
-  const auto m = manifest_of(plugin);
-  return m ? m->sources_sha256 : "";
 }
 
 void print_json(const std::vector<const plugins::Plugin*>& all) {
@@ -156,6 +147,8 @@ void print_json(const std::vector<const plugins::Plugin*>& all) {
                         {"choices", p.choices ? json::Json(p.choices) : json::Json()},
                         {"help", p.help ? p.help : ""}});
     }
+    const std::optional<plugins::Manifest> manifest = manifest_of(*plugin);
+    const plugins::ManifestTarget* host = manifest ? manifest->target("host") : nullptr;
     plugins.push_back({{"id", d.id},
                        {"kind", plugins::kind_name(d.kind)},
                        {"name", d.name},
@@ -163,8 +156,8 @@ void print_json(const std::vector<const plugins::Plugin*>& all) {
                        {"description", d.description},
                        {"file", plugin->file.string()},
                        {"abi", fmt::format("{}.{}", GNC_ABI_MAJOR, plugin->abi_minor)},
-                       {"library_sha256", library_sha256(*plugin)},
-                       {"sources_sha256", sources_sha256(*plugin)},
+                       {"library_sha256", host ? host->sha256 : ""},
+                       {"sources_sha256", manifest ? manifest->sources_sha256 : ""},
                        {"writes_state", d.writes_state},
                        {"parameters", std::move(params)}});
   }
@@ -187,10 +180,7 @@ int index_command(const IndexArgs& a) {
   std::error_code ec;
   for (const fs::path& path : a.paths) {
     if (fs::is_directory(path, ec)) {
-      std::vector<fs::path> found;
-      for (const fs::directory_entry& e : fs::directory_iterator(path))
-        if (e.path().extension() == ".so" && !e.is_directory(ec)) found.push_back(e.path());
-      std::sort(found.begin(), found.end());
+      const std::vector<fs::path> found = plugins::library_files(path);
       libraries.insert(libraries.end(), found.begin(), found.end());
     } else if (fs::exists(path, ec)) {
       libraries.push_back(path);

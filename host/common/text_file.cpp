@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "common/error.hpp"
+#include "common/write_fully.hpp"
 
 namespace gnc {
 
@@ -34,15 +35,11 @@ void write_text_file(const std::filesystem::path& file, std::string_view text) {
     const int error = errno;
     throw Error(fmt::format("cannot write '{}': {}; check the folder", file.string(), std::strerror(error)));
   }
-  for (std::size_t done = 0; done < text.size();) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int error = n < 0 ? errno : EIO;
-      ::close(fd);
-      fail("write", error);
-    }
-    done += std::size_t(n);
+  errno = 0;  // write(2) returning 0 sets none
+  if (!write_fully(fd, text.data(), text.size())) {
+    const int error = errno ? errno : EIO;
+    ::close(fd);
+    fail("write", error);
   }
   if (::close(fd) != 0) fail("close", errno);
   if (::rename(temporary.c_str(), file.c_str()) != 0) fail("rename", errno);

@@ -49,11 +49,32 @@ bool add_plugin(Fnv1a& h, const scenario::PluginChoice& choice) {
   return library.has_value();
 }
 
+// gnclab's own executable, hashed once per process.
+std::optional<uint64_t> executable_hash() {
+  static const std::optional<uint64_t> hash = file_hash(boost::dll::program_location().string());
+  return hash;
+}
+
+// Every plugin the scenario flies, in flight-core order; false when a library cannot be read.
+bool add_plugins(Fnv1a& h, const scenario::Scenario& sc) {
+  bool readable = add_plugin(h, sc.guidance);
+  for (const scenario::PluginChoice& n : sc.navigation) readable &= add_plugin(h, n);
+  readable &= add_plugin(h, sc.controller);
+  if (sc.recovery_controller) readable &= add_plugin(h, *sc.recovery_controller);
+  return readable;
+}
+
+void add_dispersion(Fnv1a& h, const Dispersion& d) {
+  h.add(d.mass_rel);
+  h.add(d.inertia_rel);
+  h.add(d.motor_strength_rel);
+  for (const double x : d.initial_position_m) h.add(x);
+}
+
 }  // namespace
 
 std::string run_fingerprint(const Variant& variant, const Dispersion& dispersion, uint64_t seed) {
-  static const std::optional<uint64_t> executable =
-      file_hash(boost::dll::program_location().string());
+  const std::optional<uint64_t> executable = executable_hash();
   if (!executable) return "";
   Fnv1a h;
   h.add("gnclab-run-fingerprint/1");
@@ -62,22 +83,14 @@ std::string run_fingerprint(const Variant& variant, const Dispersion& dispersion
   h.add(sc.file.string());
   h.add(variant.file_text);
   h.add(variant.name);
-  bool readable = add_plugin(h, sc.guidance);
-  for (const scenario::PluginChoice& n : sc.navigation) readable &= add_plugin(h, n);
-  readable &= add_plugin(h, sc.controller);
-  if (sc.recovery_controller) readable &= add_plugin(h, *sc.recovery_controller);
-  if (!readable) return "";
-  h.add(dispersion.mass_rel);
-  h.add(dispersion.inertia_rel);
-  h.add(dispersion.motor_strength_rel);
-  for (const double d : dispersion.initial_position_m) h.add(d);
+  if (!add_plugins(h, sc)) return "";
+  add_dispersion(h, dispersion);
   h.add(seed);
   return fmt::format("{:016x}", h.hash);
 }
 
 std::string plan_fingerprint(const Plan& plan) {
-  static const std::optional<uint64_t> executable =
-      file_hash(boost::dll::program_location().string());
+  const std::optional<uint64_t> executable = executable_hash();
   if (!executable || plan.variants.empty()) return "";
   std::error_code ec;
   const std::filesystem::path root =
@@ -90,17 +103,9 @@ std::string plan_fingerprint(const Plan& plan) {
     h.add(std::filesystem::weakly_canonical(sc.file, ec).lexically_relative(root).generic_string());
     h.add(variant.file_text);
     h.add(variant.name);
-    bool readable = add_plugin(h, sc.guidance);
-    for (const scenario::PluginChoice& n : sc.navigation) readable &= add_plugin(h, n);
-    readable &= add_plugin(h, sc.controller);
-    if (sc.recovery_controller) readable &= add_plugin(h, *sc.recovery_controller);
-    if (!readable) return "";
+    if (!add_plugins(h, sc)) return "";
   }
-  const Dispersion& d = plan.monte_carlo.dispersion;
-  h.add(d.mass_rel);
-  h.add(d.inertia_rel);
-  h.add(d.motor_strength_rel);
-  for (const double x : d.initial_position_m) h.add(x);
+  add_dispersion(h, plan.monte_carlo.dispersion);
   for (const uint64_t seed : plan.monte_carlo.seeds) h.add(seed);
   return fmt::format("{:016x}", h.hash);
 }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/write_fully.hpp"
 
 namespace gnc::compare {
 namespace {
@@ -33,16 +34,6 @@ struct Child {
   Clock::time_point start;
   std::string output;
 };
-
-void write_all(int fd, const std::string& text) {
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return;  // the parent is gone: nobody to tell
-    done += std::size_t(n);
-  }
-}
 
 [[noreturn]] void child_main(int fd, std::size_t index,
                              const std::function<std::string(std::size_t)>& task, pid_t parent) {
@@ -64,7 +55,7 @@ void write_all(int fd, const std::string& text) {
     output = "unknown exception";
     code = 1;
   }
-  write_all(fd, output);
+  write_fully(fd, output.data(), output.size());  // false: the parent is gone, nobody to tell
   ::close(fd);
   std::fflush(nullptr);
   ::_exit(code);

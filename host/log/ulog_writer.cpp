@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "common/error.hpp"
+#include "common/write_fully.hpp"
 
 namespace gnc::ulog {
 
@@ -14,17 +15,6 @@ namespace {
 // A message's payload is at most 65535 bytes (its uint16 size): the buffer holds two.
 constexpr std::size_t buffer_bytes = 1 << 17;
 constexpr char magic[8] = {'U', 'L', 'o', 'g', 0x01, 0x12, 0x35, 0x01};  // magic, version 1
-
-bool write_fully(int fd, const char* data, std::size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd, data, size);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    data += n;
-    size -= std::size_t(n);
-  }
-  return true;
-}
 
 }  // namespace
 

@@ -321,11 +321,7 @@ void Registry::add_folder(const fs::path& folder) {
     return;
   }
 
-  std::vector<fs::path> libraries;
-  for (const fs::directory_entry& e : fs::directory_iterator(folder))
-    if (e.path().extension() == ".so" && !e.is_directory(ec)) libraries.push_back(e.path());
-  std::sort(libraries.begin(), libraries.end());  // deterministic order, whatever the filesystem
-  for (const fs::path& library : libraries) {
+  for (const fs::path& library : library_files(folder)) {
     SkippedLibrary skip{library, ""};
     std::optional<Manifest> manifest;
     // Only regular files are read: a FIFO named x.so would block the open forever.
@@ -438,6 +434,15 @@ std::vector<fs::path> Registry::loaded_libraries() const {
   for (const IndexedLibrary& l : libraries_)
     if (l.loaded) out.push_back(l.file);
   return out;
+}
+
+std::vector<fs::path> library_files(const fs::path& folder) {
+  std::error_code ec;
+  std::vector<fs::path> libraries;
+  for (const fs::directory_entry& e : fs::directory_iterator(folder))
+    if (e.path().extension() == ".so" && !e.is_directory(ec)) libraries.push_back(e.path());
+  std::sort(libraries.begin(), libraries.end());
+  return libraries;
 }
 
 std::vector<fs::path> default_plugin_folders() {

@@ -106,6 +106,10 @@ class Registry {
 // to manifest_path(file).
 Manifest inspect_library(const std::filesystem::path& file, std::string sources_sha256 = "");
 
+// The candidate libraries of a plugin folder: its *.so entries that are not folders, sorted
+// (the same order on every file system). Not recursive.
+std::vector<std::filesystem::path> library_files(const std::filesystem::path& folder);
+
 // The default search path: the built-in folder next to the executable
 // (<exe>/../lib/gnclab/plugins), then every folder of GNC_PLUGIN_PATH (':'-separated).
 std::vector<std::filesystem::path> default_plugin_folders();

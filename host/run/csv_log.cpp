@@ -11,6 +11,7 @@
 
 #include "common/error.hpp"
 #include "common/fatal_signal.hpp"
+#include "common/write_fully.hpp"
 
 namespace gnc::run {
 
@@ -20,19 +21,6 @@ constexpr std::size_t max_number_chars = 32;  // "-1.2345678901234567e-308" fits
 // Every row ends with its schema_version field.
 constexpr std::string_view schema_field = ",1";
 static_assert(log_schema_version == 1, "schema_field spells the version");
-
-// All of `size` bytes to fd, through partial writes and EINTR; write(2) alone, so the signal
-// handler may use it too. False on an error (errno tells which).
-bool write_fully(int fd, const char* data, std::size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd, data, size);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    data += n;
-    size -= std::size_t(n);
-  }
-  return true;
-}
 
 }  // namespace
 
