@@ -12,6 +12,39 @@ bool Registry::fail(uint8_t plugin, const char* text) {
   return false;
 }
 
+// A struct of an older minor is a prefix of this one's (minors only append), so the board
+// passes its own and the plugin reads what it knows; the structs no minor changed must match.
+static bool layout_fits(const gnc_abi_layout& l) {
+  const gnc_abi_layout own GNC_ABI_LAYOUT_INIT;
+  return l.state == own.state && l.command == own.command && l.sensors == own.sensors &&
+         l.context == own.context && l.param_spec == own.param_spec &&
+         l.param_value == own.param_value && l.descriptor == own.descriptor &&
+         l.vehicle <= own.vehicle && l.host <= own.host;
+}
+
+const gnc_plugin_descriptor* Registry::find(const StaticPlugin& p, char* text, std::size_t size) {
+  const gnc_plugin_entry& e = *p.library;
+  if (e.abi_major != GNC_ABI_MAJOR || e.abi_minor > GNC_ABI_MINOR) {
+    std::snprintf(text, size, "%s: %s was built for plugin ABI %u.%u, this image has %u.%u; "
+                  "build the image with a gnclab of ABI %u.%u or later", p.id, p.library_name,
+                  unsigned(e.abi_major), unsigned(e.abi_minor), unsigned(GNC_ABI_MAJOR),
+                  unsigned(GNC_ABI_MINOR), unsigned(e.abi_major), unsigned(e.abi_minor));
+    return nullptr;
+  }
+  if (e.struct_size != sizeof(gnc_plugin_entry) || !layout_fits(e.layout)) {
+    std::snprintf(text, size, "%s: %s was built with other struct layouts than this image "
+                  "(another compiler or target); rebuild it for this board", p.id, p.library_name);
+    return nullptr;
+  }
+  for (uint32_t k = 0; k < e.plugin_count(); ++k) {
+    const gnc_plugin_descriptor* d = e.plugin_at(k);
+    if (d && d->struct_size == sizeof(gnc_plugin_descriptor) && std::strcmp(d->id, p.id) == 0) return d;
+  }
+  std::snprintf(text, size, "%s: %s's archive does not provide it; rebuild the archive and the image",
+                p.id, p.library_name);
+  return nullptr;
+}
+
 bool Registry::init(const StaticImage& image) {
   image_ = &image;
   char text[200];
@@ -22,14 +55,16 @@ bool Registry::init(const StaticImage& image) {
   }
   for (uint32_t i = 0; i < image.plugin_count; ++i) {
     const StaticPlugin& p = image.plugins[i];
-    const gnc_plugin_descriptor& d = *p.descriptor;
     const uint8_t index = uint8_t(i);
+    const gnc_plugin_descriptor* found = find(p, text, sizeof text);
+    if (!found) return fail(index, text);
+    const gnc_plugin_descriptor& d = *found;
     // The generated table was made from the host's build of the same source: a difference here
-    // means the image was built from other plugin sources than the host's.
-    if (d.struct_size != sizeof(gnc_plugin_descriptor) || std::strcmp(d.id, p.id) != 0 ||
-        d.param_count != p.param_count) {
-      std::snprintf(text, sizeof text, "%s: the static descriptor is '%s' with %u parameters; "
-                    "rebuild the image", p.id, d.id, unsigned(d.param_count));
+    // means the archive was built from other plugin sources than the host's library.
+    if (d.param_count != p.param_count) {
+      std::snprintf(text, sizeof text, "%s: the archive's plugin has %u parameters, the host's %u; "
+                    "rebuild %s and the image", p.id, unsigned(d.param_count),
+                    unsigned(p.param_count), p.library_name);
       return fail(index, text);
     }
     if (d.instance_size > p.storage_size || p.storage_align % d.instance_align != 0) {

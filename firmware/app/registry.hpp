@@ -3,6 +3,7 @@
 // debug signals) without allocating. Boot-time only, except the signal values.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "app/static_image.hpp"
@@ -52,6 +53,9 @@ class Registry {
   static void set_signal(void* context, int32_t handle, float value);
   static void report_mission(void* context, uint32_t reached, uint32_t total, int32_t complete);
   int32_t refuse_signal(const PluginHost& host, const char* why);
+  // The descriptor of `p.id` in its library's archive, after checking the archive's ABI and
+  // layout; nullptr with the reason in `text` when there is none.
+  static const gnc_plugin_descriptor* find(const StaticPlugin& p, char* text, std::size_t size);
   bool fail(uint8_t plugin, const char* text);
   // Copies `a` then `b` into the string pool; the offset of the copy, or -1 when it is full.
   int32_t store(const char* a, const char* b);

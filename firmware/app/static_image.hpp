@@ -1,5 +1,5 @@
 // What `gnclab firmware build` generates for an image (generated/registry.cpp): the
-// plugins a scenario selects, referenced by their static descriptors, with their resolved
+// plugins a scenario selects, referenced by their libraries' archive entries, with their resolved
 // parameters, static instance memory, the vehicle and the flight settings, all constant data.
 // The firmware reads nothing else to fly: no files, no TOML, no parsing on the board.
 #pragma once
@@ -14,8 +14,11 @@
 namespace gnc::firmware {
 
 struct StaticPlugin {
-  const gnc_plugin_descriptor* descriptor;  // gnc_plugin_descriptor_<Class> of its static build
-  const char* id;                           // what the scenario selected; checked at boot
+  // The entry of the plugin library's firmware archive (gnclab_plugin_entry_<library>), which
+  // boot asks for the descriptor of `id`.
+  const gnc_plugin_entry* library;
+  const char* library_name;
+  const char* id;                           // what the scenario selected
   const char* slot;                         // "guidance", "navigation[0]", "controller", ...
   link::Role role;
   const gnc_param_value* params;            // one per spec, in spec order

@@ -1,16 +1,18 @@
 # gnc_firmware_image(<name> BOARD <sitl|qemu-an386|nano33ble> REGISTRY <registry.cpp>
-#                    [PLUGIN_SOURCES <src>...] [INCLUDE_DIRS <dir>...]
+#                    [PLUGIN_ARCHIVES <archive>...] [INCLUDE_DIRS <dir>...]
 #                    [SYSTEM_INCLUDE_DIRS <dir>...])
 #
 # One firmware image: the flight core, the firmware application, the board, the generated
-# static registry (gnclab firmware build writes it) and the plugin sources it references,
-# compiled with GNC_PLUGIN_STATIC. For the Cortex-M4F boards configure the project with
-# firmware/cmake/arm-none-eabi.cmake as the toolchain file; sitl uses the host compiler.
+# static registry (gnclab firmware build writes it) and the plugin libraries' firmware archives
+# it references (gnc_add_plugin builds them: host-sitl for sitl, cortex-m4f for the others, with
+# the flags this file gives the image's own code). For the Cortex-M4F boards configure the
+# project with firmware/cmake/arm-none-eabi.cmake as the toolchain file; sitl uses the host
+# compiler.
 get_filename_component(GNCLAB_FIRMWARE_DIR "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
 
 function(gnc_firmware_image name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "BOARD;REGISTRY"
-    "PLUGIN_SOURCES;INCLUDE_DIRS;SYSTEM_INCLUDE_DIRS")
+    "PLUGIN_ARCHIVES;INCLUDE_DIRS;SYSTEM_INCLUDE_DIRS")
   set(fw "${GNCLAB_FIRMWARE_DIR}")
   set(firmware_sources
     "${fw}/core/mixer.cpp" "${fw}/core/calibration.cpp" "${fw}/core/supervisor.cpp"
@@ -36,21 +38,20 @@ function(gnc_firmware_image name)
                         "(sitl, qemu-an386, nano33ble)")
   endif()
 
-  add_executable(${name} ${firmware_sources} "${arg_REGISTRY}" ${arg_PLUGIN_SOURCES})
+  add_executable(${name} ${firmware_sources} "${arg_REGISTRY}")
+  target_link_libraries(${name} PRIVATE ${arg_PLUGIN_ARCHIVES})
   target_include_directories(${name} PRIVATE "${fw}" ${arg_INCLUDE_DIRS})
   target_include_directories(${name} SYSTEM PRIVATE ${arg_SYSTEM_INCLUDE_DIRS})
   target_compile_features(${name} PRIVATE cxx_std_20)
   set_target_properties(${name} PROPERTIES CXX_EXTENSIONS OFF)
-  target_compile_definitions(${name} PRIVATE GNC_PLUGIN_STATIC)
-  # The board rules (no exceptions, no RTTI, single precision) for everything in the image;
-  # warnings are errors in the firmware's own code, and only shown in plugin code.
+  # The board rules (no exceptions, no RTTI, single precision); gnc_add_plugin compiles the
+  # cortex-m4f archives with the same (plugin_api/cmake/gnclabPlugin.cmake).
   target_compile_options(${name} PRIVATE -fno-exceptions -fno-rtti -fno-threadsafe-statics
-    -ffunction-sections -fdata-sections -Wall -Wextra -Wpedantic -Wdouble-promotion)
-  set_source_files_properties(${firmware_sources} PROPERTIES COMPILE_OPTIONS "-Werror")
+    -ffunction-sections -fdata-sections -Wall -Wextra -Wpedantic -Wdouble-promotion -Werror)
   if(cortex_m4)
     set(cpu -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16)
-    # -O2 (after the build type's -O3): speed without -O3's code growth; a flight step must
-    # stay well under the 8.4 ms period and the image within 256 KB of flash.
+    # -Os (after the build type's -O3): the image within 256 KB of flash; a flight step stays
+    # well under the 8.4 ms period all the same (bench_firmware).
     target_compile_options(${name} PRIVATE ${cpu} -Os)
     # Eigen puts temporaries of up to 128 KB on the stack (alloca) by default: far more than a
     # board's stack. Above 4 KB they go to the (boot) heap instead.

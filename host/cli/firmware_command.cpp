@@ -67,7 +67,9 @@ int build(const FirmwareArgs& a, const OneRun& one) {
   const firmware::BuiltImage image = build_with_progress(sc, *a.board, out);
   fmt::print("{}: built {} image {}\n", sc.name, firmware::board_name(*a.board), image.executable.string());
   for (std::size_t i = 0; i < image.generated.plugin_ids.size(); ++i)
-    fmt::print("  {} ({})\n", image.generated.plugin_ids[i], image.generated.plugin_symbols[i]);
+    fmt::print("  {} ({})\n", image.generated.plugin_ids[i], image.generated.plugin_libraries[i]);
+  for (const firmware::ImageArchive& archive : image.archives)
+    fmt::print("  linked {} ({})\n", archive.file.string(), archive.compiler);
   fmt::print("{}\n", firmware::size_report(image));
   if (!firmware::within_budget(image))
     throw Error(fmt::format("the {} image is over its budget: {}", firmware::board_name(*a.board),

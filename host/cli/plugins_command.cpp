@@ -170,7 +170,51 @@ struct IndexArgs {
   std::vector<fs::path> paths;
   std::vector<fs::path> sources;
   std::string flags;
+  std::string archive;  // TARGET=FILE
+  std::string compiler;
 };
+
+// The archive targets of the manifest `library` had (an unreadable or missing one has none):
+// indexing the library again keeps them, each with the sources hash it was built from, so an
+// archive not rebuilt with the library shows as stale.
+std::vector<plugins::ManifestTarget> kept_archives(const fs::path& library) {
+  std::vector<plugins::ManifestTarget> kept;
+  std::error_code ec;
+  if (!fs::exists(plugins::manifest_path(library), ec)) return kept;
+  try {
+    for (plugins::ManifestTarget& t : plugins::read_manifest(plugins::manifest_path(library)).targets)
+      if (t.target != "host") kept.push_back(std::move(t));
+  } catch (const Error&) {
+  }
+  return kept;
+}
+
+// `--archive TARGET=FILE`: records a firmware archive of `library` in its manifest (written by
+// indexing the library first), without loading anything.
+int index_archive(const fs::path& library, const IndexArgs& a) {
+  const std::size_t equals = a.archive.find('=');
+  const std::string target = a.archive.substr(0, equals);
+  if (equals == std::string::npos ||
+      std::find(std::begin(plugins::archive_targets), std::end(plugins::archive_targets), target) ==
+          std::end(plugins::archive_targets))
+    throw UsageError{fmt::format("--archive '{}': expected TARGET=FILE with TARGET one of {}", a.archive,
+                                 fmt::join(plugins::archive_targets, ", "))};
+  const fs::path archive = a.archive.substr(equals + 1);
+  std::error_code ec;
+  if (!fs::equivalent(fs::absolute(archive).parent_path(), fs::absolute(library).parent_path(), ec))
+    throw Error(fmt::format("--archive: '{}' is not beside '{}'; a library's archives live in its folder",
+                            archive.string(), library.string()));
+  if (a.sources.empty() || a.compiler.empty())
+    throw UsageError{"--archive needs --sources, --flags and --compiler: what the archive was built from"};
+  const fs::path file = plugins::manifest_path(library);
+  plugins::Manifest m = plugins::read_manifest(file);
+  std::erase_if(m.targets, [&](const plugins::ManifestTarget& t) { return t.target == target; });
+  m.targets.push_back({target, archive.filename().string(), plugins::file_sha256(archive),
+                       plugins::sources_sha256(a.sources, a.flags), a.compiler});
+  write_text_file(file, plugins::to_json(m));
+  fmt::print("indexed {}: {} archive {}\n", library.string(), target, archive.filename().string());
+  return exit_codes::ok;
+}
 
 // Loads each library named (or each *.so in each folder named), checks it as the host does,
 // and writes its manifest beside it; a library that fails is named and loses any manifest it
@@ -189,13 +233,15 @@ int index_command(const IndexArgs& a) {
                               path.string()));
     }
   }
-  if (!a.sources.empty() && libraries.size() != 1)
-    throw UsageError{"--sources describes one library: give exactly one library file with it"};
+  if ((!a.sources.empty() || !a.archive.empty()) && libraries.size() != 1)
+    throw UsageError{"--sources and --archive describe one library: give exactly one library file with them"};
+  if (!a.archive.empty()) return index_archive(libraries.front(), a);
   const std::string sources = a.sources.empty() ? "" : plugins::sources_sha256(a.sources, a.flags);
   int failed = 0;
   for (const fs::path& library : libraries) {
     try {
-      const plugins::Manifest m = plugins::inspect_library(library, sources);
+      plugins::Manifest m = plugins::inspect_library(library, sources);
+      for (plugins::ManifestTarget& t : kept_archives(library)) m.targets.push_back(std::move(t));
       write_text_file(plugins::manifest_path(library), plugins::to_json(m));
       std::vector<std::string> ids;
       for (const plugins::ManifestPlugin& p : m.plugins) ids.push_back(p.id);
@@ -234,6 +280,12 @@ Action add_plugins_command(CLI::App& gnclab) {
   index->add_option("--sources", i->sources, "the library's source files, for the manifest's sources_sha256")
       ->type_name("FILE...");
   index->add_option("--flags", i->flags, "the compiler and flags the sources were built with (with --sources)")
+      ->type_name("TEXT");
+  index->add_option("--archive", i->archive,
+                    "record a firmware archive of the library instead (gnc_add_plugin() does): "
+                    "host-sitl=FILE or cortex-m4f=FILE, with --sources, --flags and --compiler")
+      ->type_name("TARGET=FILE");
+  index->add_option("--compiler", i->compiler, "the compiler that built the --archive, e.g. \"GNU 12.2.1\"")
       ->type_name("TEXT");
 
   return [as_json, i, index] {

@@ -10,7 +10,6 @@
 #include "common/error.hpp"
 #include "core/link/messages.hpp"
 #include "firmware/process.hpp"
-#include "firmware/static_catalog.hpp"
 
 namespace gnc::firmware {
 
@@ -63,10 +62,7 @@ class LinkComputer final : public BoardComputer {
       : scenario_(sc),
         feedback_truth_(sc.simulation.feedback == scenario::Feedback::truth),
         calibration_s_(run::flight_config(sc).calibration_s) {
-    for (const scenario::PluginChoice* c : choices()) {
-      const CatalogPlugin* p = find_static_plugin(c->plugin->descriptor->id);
-      slots_.push_back({p ? p->descriptor : c->plugin->descriptor, nullptr, 0, false});
-    }
+    for (const scenario::PluginChoice* c : choices()) slots_.push_back({c->plugin->descriptor, nullptr, 0, false});
     messages_.resize(slots_.size());
     last_message_.resize(slots_.size());
     std::error_code ec;

@@ -2,6 +2,8 @@
 
 #include "firmware/image_build.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -11,7 +13,7 @@
 
 #include "common/error.hpp"
 #include "firmware/host_design.hpp"
-#include "firmware/static_catalog.hpp"
+#include "plugins/manifest.hpp"
 #include "run/flight_computer.hpp"
 #include "sim/vehicle.hpp"
 
@@ -53,33 +55,39 @@ uint32_t fnv1a(std::string_view text) {
   return hash;
 }
 
+std::vector<std::string> split_list(std::string_view text) {
+  std::vector<std::string> items;
+  for (std::size_t at = 0; at <= text.size();) {
+    const std::size_t end = std::min(text.find(';', at), text.size());
+    if (end > at) items.emplace_back(text.substr(at, end - at));
+    at = end + 1;
+  }
+  return items;
+}
+
 struct Selected {
   const scenario::PluginChoice* choice;
   const char* role;
-  const CatalogPlugin* plugin;
+  std::size_t library;  // into GeneratedImage::libraries
 };
 
-const CatalogPlugin& static_build(const scenario::PluginChoice& choice) {
-  const gnc_plugin_descriptor& d = *choice.plugin->descriptor;
-  const CatalogPlugin* plugin = find_static_plugin(d.id);
-  if (!plugin)
-    throw Error(fmt::format(
-        "{}: {} '{}' has no static build, so it cannot go into a firmware image: it comes from "
-        "{}, not from the built-in plugins; add it to plugins/ with gnc_add_builtin_plugin (its "
-        "GNC_PLUGIN(Class) line gives the static descriptor), or select a built-in plugin",
-        choice.source.str(), choice.slot, d.id, choice.plugin->file.string()));
-  if (plugin->descriptor->param_count != choice.params.size())
-    throw Error(fmt::format("{}: {} '{}': its static build has {} parameters but the loaded "
-                            "plugin ({}) has {}; rebuild gnclab so both come from one source",
-                            choice.source.str(), choice.slot, d.id,
-                            plugin->descriptor->param_count, choice.plugin->file.string(),
-                            choice.params.size()));
-  return *plugin;
+// The C identifier gnc_add_plugin names a library's archive entry after
+// (string(MAKE_C_IDENTIFIER) in gnclabFirmwareArchive.cmake).
+std::string entry_suffix(const std::string& library) {
+  std::string id = library;
+  for (char& c : id)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  if (!id.empty() && std::isdigit(static_cast<unsigned char>(id[0]))) id = "_" + id;
+  return id;
+}
+
+std::string chosen(const scenario::PluginChoice& c) {
+  return fmt::format("{}: {} '{}'", c.source.str(), c.slot, c.plugin->descriptor->id);
 }
 
 std::string param_values(std::size_t index, const Selected& s, const gnc_vehicle& vehicle,
                          std::string& arrays) {
-  const gnc_plugin_descriptor& d = *s.plugin->descriptor;
+  const gnc_plugin_descriptor& d = *s.choice->plugin->descriptor;
   const std::vector<scenario::ParamValue> params = board_params(*s.choice, vehicle);
   std::string rows;
   for (std::size_t k = 0; k < params.size(); ++k) {
@@ -139,26 +147,37 @@ std::string flight_literal(const flight::FlightConfig& c) {
 
 GeneratedImage generate_image(const scenario::Scenario& sc) {
   std::vector<Selected> selected;
-  selected.push_back({&sc.guidance, "guidance", nullptr});
-  for (const scenario::PluginChoice& n : sc.navigation) selected.push_back({&n, "navigation", nullptr});
-  selected.push_back({&sc.controller, "controller", nullptr});
-  if (sc.recovery_controller)
-    selected.push_back({&*sc.recovery_controller, "recovery_controller", nullptr});
-  for (Selected& s : selected) s.plugin = &static_build(*s.choice);
+  selected.push_back({&sc.guidance, "guidance", 0});
+  for (const scenario::PluginChoice& n : sc.navigation) selected.push_back({&n, "navigation", 0});
+  selected.push_back({&sc.controller, "controller", 0});
+  if (sc.recovery_controller) selected.push_back({&*sc.recovery_controller, "recovery_controller", 0});
+
+  GeneratedImage image;
+  for (Selected& s : selected) {
+    const fs::path& file = s.choice->plugin->file;
+    auto same = [&](const ImageLibrary& l) { return fs::equivalent(l.file, file); };
+    const auto found = std::find_if(image.libraries.begin(), image.libraries.end(), same);
+    s.library = std::size_t(found - image.libraries.begin());
+    if (found != image.libraries.end()) continue;
+    const std::string name = file.stem().string(), symbol = "gnclab_plugin_entry_" + entry_suffix(name);
+    for (const ImageLibrary& other : image.libraries)
+      if (other.symbol == symbol)
+        throw Error(fmt::format("{}: the libraries {} and {} both name their firmware entry {}, so one "
+                                "image cannot hold both; rename one of the libraries",
+                                chosen(*s.choice), other.file.string(), file.string(), symbol));
+    image.libraries.push_back({name, file, symbol, chosen(*s.choice)});
+  }
 
   const gnc_vehicle vehicle = sim::to_abi(sc.known_vehicle(), sc.flight.rate_hz);
-  GeneratedImage image;
   std::string declarations, data, table;
-  std::set<std::string> declared;
-  std::set<std::size_t> libraries;
+  for (const ImageLibrary& l : image.libraries)
+    declarations += fmt::format("extern \"C\" const gnc_plugin_entry {};  // {}\n", l.symbol, l.name);
   for (std::size_t i = 0; i < selected.size(); ++i) {
     const Selected& s = selected[i];
-    const gnc_plugin_descriptor& d = *s.plugin->descriptor;
-    if (declared.insert(s.plugin->symbol).second)
-      declarations += fmt::format("extern \"C\" const gnc_plugin_descriptor {};\n", s.plugin->symbol);
-    libraries.insert(s.plugin->library);
+    const gnc_plugin_descriptor& d = *s.choice->plugin->descriptor;
+    const ImageLibrary& library = image.libraries[s.library];
     image.plugin_ids.emplace_back(d.id);
-    image.plugin_symbols.emplace_back(s.plugin->symbol);
+    image.plugin_libraries.push_back(library.name);
 
     std::string arrays;
     const std::string params = param_values(i, s, vehicle, arrays);
@@ -167,10 +186,10 @@ GeneratedImage generate_image(const scenario::Scenario& sc) {
                         s.choice->slot, d.id, s.choice->source.str(), arrays, params,
                         d.instance_align, i, std::max<uint32_t>(d.instance_size, 1));
     table += fmt::format(
-        "    {{&{}, {}, {}, link::Role::{},\n"
+        "    {{&{}, {}, {}, {}, link::Role::{},\n"
         "     plugin{}_params, {}, plugin{}_storage, sizeof plugin{}_storage, {}}},\n",
-        s.plugin->symbol, c_literal(d.id), c_literal(s.choice->slot), s.role, i, d.param_count, i, i,
-        d.instance_align);
+        library.symbol, c_literal(library.name), c_literal(d.id), c_literal(s.choice->slot), s.role, i,
+        d.param_count, i, i, d.instance_align);
   }
 
   std::string source = fmt::format(
@@ -191,36 +210,62 @@ GeneratedImage generate_image(const scenario::Scenario& sc) {
   const std::string id_text = fmt::format("0x{:08x}u", image.image_id);
   source.replace(source.find("@IMAGE_ID@"), 10, id_text);
   image.registry_source = std::move(source);
-
-  // Folders outside the gnclab tree (Eigen) are system headers: their warnings are not ours.
-  std::string sources, includes, system_includes;
-  std::set<std::string> include_set;
-  // Relative paths are gnclab's own (under source_root()); absolute ones are the system's.
-  auto include = [&](const std::string& dir) {
-    if (!include_set.insert(dir).second) return;
-    (fs::path(dir).is_relative() ? includes : system_includes) +=
-        "  " + c_literal(from_source_root(dir).string()) + "\n";
-  };
-  // The flight core needs Eigen and the ABI headers whatever the plugins are.
-  for (const std::string& dir : split_list(GNCLAB_EIGEN_INCLUDE_DIRS ";plugin_api/include")) include(dir);
-  for (const std::size_t l : libraries) {
-    for (const std::string& s : split_list(catalog_libraries[l].sources))
-      sources += "  " + c_literal(from_source_root(s).string()) + "\n";
-    for (const std::string& dir : split_list(catalog_libraries[l].include_dirs)) include(dir);
-  }
-  image.plugins_cmake = fmt::format(
-      "# Generated by `gnclab firmware build` from {}. Do not edit.\n"
-      "# The plugin sources the image compiles (with GNC_PLUGIN_STATIC) and their include folders.\n"
-      "set(GNC_PLUGIN_SOURCES\n{})\nset(GNC_INCLUDE_DIRS\n{})\nset(GNC_SYSTEM_INCLUDE_DIRS\n{})\n",
-      sc.file.string(), sources, includes, system_includes);
   return image;
 }
 
-void write_generated(const GeneratedImage& image, const fs::path& folder) {
+std::vector<ImageArchive> find_archives(const GeneratedImage& image, std::string_view target,
+                                        std::string_view board) {
+  std::vector<ImageArchive> archives;
+  for (const ImageLibrary& l : image.libraries) {
+    const fs::path manifest_file = plugins::manifest_path(l.file);
+    const std::string rebuild = fmt::format(
+        "rebuild the plugin (`cmake --build` of its project: gnc_add_plugin() builds {}.{}.a beside "
+        "the library{})", l.name, target,
+        target == "cortex-m4f" ? " when arm-none-eabi-gcc is installed as the project is configured" : "");
+    const plugins::Manifest m = plugins::read_manifest(manifest_file);
+    const plugins::ManifestTarget* t = m.target(target);
+    if (!t)
+      throw Error(fmt::format("{} has no {} archive, so it cannot go into a {} image ({} lists none); {}",
+                              l.chosen, target, board, manifest_file.string(), rebuild));
+    const fs::path file = l.file.parent_path() / t->file;
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec))
+      throw Error(fmt::format("{}: its {} archive {} is missing (its manifest lists it); {}", l.chosen, target,
+                              file.string(), rebuild));
+    if (plugins::file_sha256(file) != t->sha256)
+      throw Error(fmt::format("{}: its {} archive {} changed since it was indexed; {}", l.chosen, target,
+                              file.string(), rebuild));
+    if (m.sources_sha256.empty() || t->sources_sha256 != m.sources_sha256)
+      throw Error(fmt::format("{}: its {} archive {} is stale: it was built from other sources or flags "
+                              "than {} (the archive's sources hash {:.12}, the library's {:.12}); {} so "
+                              "that both come from one source",
+                              l.chosen, target, file.string(), l.file.string(), t->sources_sha256,
+                              m.sources_sha256.empty() ? "(none)" : m.sources_sha256, rebuild));
+    archives.push_back({l.name, fs::absolute(file), t->compiler});
+  }
+  return archives;
+}
+
+std::string plugins_cmake(const std::vector<ImageArchive>& archives) {
+  // Folders outside the gnclab tree (Eigen) are system headers: their warnings are not ours.
+  // The flight core needs Eigen and the ABI headers whatever the plugins are.
+  std::string includes, system_includes, linked;
+  for (const std::string& dir : split_list(GNCLAB_EIGEN_INCLUDE_DIRS ";plugin_api/include"))
+    (fs::path(dir).is_relative() ? includes : system_includes) +=
+        "  " + c_literal(from_source_root(dir).string()) + "\n";
+  for (const ImageArchive& a : archives) linked += "  " + c_literal(a.file.string()) + "\n";
+  return fmt::format(
+      "# Generated by `gnclab firmware build`. Do not edit.\n"
+      "# The selected plugins' firmware archives, and the include folders of the flight core.\n"
+      "set(GNC_PLUGIN_ARCHIVES\n{})\nset(GNC_INCLUDE_DIRS\n{})\nset(GNC_SYSTEM_INCLUDE_DIRS\n{})\n",
+      linked, includes, system_includes);
+}
+
+void write_generated(const GeneratedImage& image, const std::string& plugins_cmake, const fs::path& folder) {
   std::error_code ec;
   fs::create_directories(folder, ec);
   for (const auto& [name, text] : {std::pair{"registry.cpp", &image.registry_source},
-                                   std::pair{"plugins.cmake", &image.plugins_cmake}}) {
+                                   std::pair{"plugins.cmake", &plugins_cmake}}) {
     const fs::path file = folder / name;
     std::ifstream in(file, std::ios::binary);
     std::stringstream old;

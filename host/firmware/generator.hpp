@@ -5,35 +5,63 @@
 //
 // Generated layout (in the output folder):
 //   registry.cpp   the StaticImage (firmware/app/static_image.hpp): extern declarations of the
-//                  selected plugins' gnc_plugin_descriptor_<Class>, their gnc_param_value arrays,
-//                  static instance storage, the gnc_vehicle and the FlightConfig
-//   plugins.cmake  GNC_PLUGIN_SOURCES and GNC_INCLUDE_DIRS: what the image project compiles
-//                  (the libraries holding the selected plugins, with GNC_PLUGIN_STATIC)
+//                  selected plugins' libraries' archive entries (gnclab_plugin_entry_<library>),
+//                  their gnc_param_value arrays, static instance storage, the gnc_vehicle and
+//                  the FlightConfig
+//   plugins.cmake  GNC_PLUGIN_ARCHIVES, the firmware archive of each library for the board
+//                  (gnc_add_plugin builds them beside the library, its manifest lists them), and
+//                  the include folders of the flight core
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "scenario/scenario.hpp"
 
 namespace gnc::firmware {
 
-struct GeneratedImage {
-  std::string registry_source;             // registry.cpp
-  std::string plugins_cmake;               // plugins.cmake
-  uint32_t image_id = 0;                   // FNV-1a of registry.cpp, baked into it
-  std::vector<std::string> plugin_ids;     // in image order
-  std::vector<std::string> plugin_symbols; // gnc_plugin_descriptor_<Class>, same order
+// A plugin library with plugins in the image, wherever the host found it.
+struct ImageLibrary {
+  std::string name;              // "gnc_controllers": the library's file stem
+  std::filesystem::path file;    // its .so; the manifest and archives are beside it
+  std::string symbol;            // gnclab_plugin_entry_<name as a C identifier>
+  std::string chosen;            // "<file:line:col>: controller 'id'": its first selection, for messages
 };
 
-// Throws gnc::Error naming the slot, the plugin and where it was chosen when a selected plugin
-// has no static build, or a parameter cannot be baked (NaN).
+struct GeneratedImage {
+  std::string registry_source;               // registry.cpp
+  uint32_t image_id = 0;                     // FNV-1a of registry.cpp, baked into it
+  std::vector<std::string> plugin_ids;       // in image order
+  std::vector<std::string> plugin_libraries; // each plugin's library name, same order
+  std::vector<ImageLibrary> libraries;       // each once, in first-use order
+};
+
+// Throws gnc::Error naming the slot, the plugin and where it was chosen when a parameter cannot
+// be baked (NaN), or two libraries would give their entries one name.
 GeneratedImage generate_image(const scenario::Scenario& scenario);
+
+struct ImageArchive {
+  std::string library;
+  std::filesystem::path file;  // absolute
+  std::string compiler;        // as its manifest records it: "GNU 12.2.1"
+};
+
+// Each library's `target` archive ("host-sitl", "cortex-m4f") from its manifest. Throws
+// gnc::Error naming the plugin, where it was chosen, the board and the command that builds one
+// when a library has no such archive, its file is missing or changed, or it is stale (built
+// from other sources or flags than the library).
+std::vector<ImageArchive> find_archives(const GeneratedImage& image, std::string_view target,
+                                        std::string_view board);
+
+// plugins.cmake for those archives.
+std::string plugins_cmake(const std::vector<ImageArchive>& archives);
 
 // Writes registry.cpp and plugins.cmake into `folder`, leaving unchanged files untouched (so an
 // unchanged scenario rebuilds nothing).
-void write_generated(const GeneratedImage& image, const std::filesystem::path& folder);
+void write_generated(const GeneratedImage& image, const std::string& plugins_cmake,
+                     const std::filesystem::path& folder);
 
 }  // namespace gnc::firmware

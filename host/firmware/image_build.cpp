@@ -1,5 +1,6 @@
 #include "firmware/image_build.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
@@ -26,6 +27,8 @@ std::optional<Board> board_from_name(std::string_view name) {
     if (name == board_name(b)) return b;
   return std::nullopt;
 }
+
+const char* archive_target(Board board) { return board == Board::sitl ? "host-sitl" : "cortex-m4f"; }
 
 fs::path source_root() {
   static const fs::path root = [] {
@@ -79,6 +82,25 @@ ImageSize read_size(const fs::path& elf, const fs::path& folder) {
   return size;
 }
 
+// An archive is code for one compiler's runtime and struct layout: the image's compilers
+// (compiler.txt, written by the image project as it is configured) must have built it.
+void check_compilers(const std::vector<ImageArchive>& archives, const fs::path& compiler_file,
+                     const std::string& board) {
+  std::ifstream in(compiler_file);
+  std::vector<std::string> image_compilers;
+  for (std::string line; std::getline(in, line);)
+    if (const std::size_t space = line.find(' '); space != std::string::npos)
+      image_compilers.push_back(line.substr(space + 1));  // "CXX GNU 12.2.1" -> "GNU 12.2.1"
+  if (image_compilers.empty())
+    throw Error(fmt::format("cannot read the image's compilers from {}; delete {} and build again",
+                            compiler_file.string(), compiler_file.parent_path().string()));
+  for (const ImageArchive& a : archives)
+    if (std::find(image_compilers.begin(), image_compilers.end(), a.compiler) == image_compilers.end())
+      throw Error(fmt::format("{}: built by {}, but the {} image is built by {}; rebuild the plugin with the "
+                              "image's compiler (or build the image with the plugin's)", a.file.string(),
+                              a.compiler, board, image_compilers.back()));
+}
+
 }  // namespace
 
 BuiltImage build_image(const scenario::Scenario& sc, Board board, const fs::path& out) {
@@ -89,9 +111,11 @@ BuiltImage build_image(const scenario::Scenario& sc, Board board, const fs::path
   require("ninja", "ninja-build");
   if (arm) require("arm-none-eabi-g++", arm_packages);
 
-  BuiltImage image{board, {}, std::nullopt, generate_image(sc)};
+  BuiltImage image{board, {}, std::nullopt, generate_image(sc), {}};
+  image.archives = find_archives(image.generated, archive_target(board), board_name(board));
+  const std::vector<ImageArchive>& archives = image.archives;
   const fs::path generated = folder / "generated";
-  write_generated(image.generated, generated);
+  write_generated(image.generated, plugins_cmake(archives), generated);
 
   const std::string name = board_name(board);
   const fs::path build = folder / ("build-" + name);
@@ -101,7 +125,8 @@ BuiltImage build_image(const scenario::Scenario& sc, Board board, const fs::path
     throw Error(fmt::format("the firmware {} for board {} failed; see {}; it ends with:\n{}", step,
                             name, log.string(), tail_of(log, 15)));
   };
-  if (!fs::exists(build / "build.ninja")) {
+  // (compiler.txt: a folder configured by an older gnclab lacks it.)
+  if (!fs::exists(build / "build.ninja") || !fs::exists(build / "compiler.txt")) {
     std::vector<std::string> configure = {cmake.string(), "-S", (source_dir / "image").string(),
                                           "-B", build.string(), "-G", "Ninja",
                                           "-DCMAKE_BUILD_TYPE=Release", "-DGNC_BOARD=" + name,
@@ -111,6 +136,7 @@ BuiltImage build_image(const scenario::Scenario& sc, Board board, const fs::path
                           (source_dir / "cmake" / "arm-none-eabi.cmake").string());
     if (run_program(configure, log) != 0) fail("configuration");
   }
+  check_compilers(archives, build / "compiler.txt", name);
   // The machine is shared: two jobs unless CMAKE_BUILD_PARALLEL_LEVEL says otherwise.
   const char* jobs = std::getenv("CMAKE_BUILD_PARALLEL_LEVEL");
   if (run_program({cmake.string(), "--build", build.string(), "--parallel", jobs ? jobs : "2"},
@@ -134,7 +160,7 @@ BuiltImage prebuilt_image(const scenario::Scenario& sc, Board board, const fs::p
   if (!fs::is_regular_file(executable, ec))
     throw Error(fmt::format("--image: no {} image at '{}'; build one with `gnclab firmware build {} --board {} -o {}`",
                             name, executable.string(), sc.file.string(), name, path.string()));
-  BuiltImage image{board, fs::absolute(executable), std::nullopt, generate_image(sc)};
+  BuiltImage image{board, fs::absolute(executable), std::nullopt, generate_image(sc), {}};
   if (arm) image.size = read_size(image.executable, fs::path(image.executable).parent_path());
   return image;
 }

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "firmware/generator.hpp"
 #include "scenario/scenario.hpp"
@@ -23,6 +24,8 @@ std::filesystem::path from_source_root(const std::filesystem::path& path);
 enum class Board { sitl, qemu_an386, nano33ble };
 const char* board_name(Board board);  // "sitl", "qemu-an386", "nano33ble"
 std::optional<Board> board_from_name(std::string_view name);
+// The firmware archive a board links: "host-sitl" for sitl, "cortex-m4f" for the others.
+const char* archive_target(Board board);
 
 // Berkeley `size` of an ELF image: flash holds text + data, RAM data + bss (bss includes the
 // stack and the boot heap, which the linker script reserves).
@@ -43,12 +46,14 @@ struct BuiltImage {
   std::filesystem::path executable;  // the SITL program or the ELF image
   std::optional<ImageSize> size;     // Cortex-M4F boards
   GeneratedImage generated;
+  std::vector<ImageArchive> archives;  // the plugin archives it links (empty for a prebuilt image)
 };
 
 // Builds the image for `board` into `folder` (generated/ holds the registry, build-<board>/
 // the build tree, build-<board>.log its output). Incremental: an unchanged scenario rebuilds
-// nothing. Throws gnc::Error when a tool is missing (naming the package to install), a plugin
-// has no static build, or the build fails (with the log's last lines).
+// nothing. Throws gnc::Error when a tool is missing (naming the package to install), a plugin's
+// archive for the board is missing or stale (find_archives), an archive was built by another
+// compiler than the image's, or the build fails (with the log's last lines).
 BuiltImage build_image(const scenario::Scenario& scenario, Board board,
                        const std::filesystem::path& folder);
 

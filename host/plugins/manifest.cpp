@@ -85,8 +85,14 @@ std::string to_json(const Manifest& m) {
     plugins.push_back({{"id", p.id}, {"kind", kind_id(p.kind)}, {"name", p.name}, {"version", p.version},
                        {"description", p.description}});
   json::Json targets = json::Json::array();
-  for (const ManifestTarget& t : m.targets)
-    targets.push_back({{"target", t.target}, {"file", t.file}, {"sha256", t.sha256}});
+  for (const ManifestTarget& t : m.targets) {
+    json::Json target = {{"target", t.target}, {"file", t.file}, {"sha256", t.sha256}};
+    if (t.target != "host") {
+      target["sources_sha256"] = t.sources_sha256;
+      target["compiler"] = t.compiler;
+    }
+    targets.push_back(std::move(target));
+  }
   return json::dump({{"schema_version", manifest_schema_version},
                      {"gnclab_version", m.gnclab_version},
                      {"abi", {{"major", m.abi_major}, {"minor", m.abi_minor}, {"layout", std::move(layout)}}},
@@ -151,8 +157,13 @@ Manifest read_manifest(const fs::path& file) {
   if (!targets.is_array()) throw fail("targets", "expected an array");
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const std::string where = fmt::format("targets[{}].", i);
-    m.targets.push_back({text(targets[i], "target", where), text(targets[i], "file", where),
-                         text(targets[i], "sha256", where)});
+    ManifestTarget t{text(targets[i], "target", where), text(targets[i], "file", where),
+                     text(targets[i], "sha256", where), "", ""};
+    if (t.target != "host") {
+      t.sources_sha256 = text(targets[i], "sources_sha256", where);
+      t.compiler = text(targets[i], "compiler", where);
+    }
+    m.targets.push_back(std::move(t));
   }
   return m;
 }

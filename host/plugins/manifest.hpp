@@ -24,13 +24,19 @@ struct ManifestPlugin {
   std::string name, version, description;
 };
 
-// One build of the plugins' sources: `host` is the library itself; the firmware's archives
-// are further targets.
+// One build of the plugins' sources: `host` is the library itself; the firmware archives
+// (`host-sitl`, `cortex-m4f`: gnc_add_plugin) are further targets.
 struct ManifestTarget {
-  std::string target;  // "host"
+  std::string target;  // "host", "host-sitl", "cortex-m4f"
   std::string file;    // beside the manifest
   std::string sha256;  // of the file's bytes, lower-case hex
+  // Archives only: Manifest::sources_sha256 as it was when the archive was built (an archive
+  // whose hash is not the manifest's is stale), and the compiler that built it ("GNU 12.2.1").
+  std::string sources_sha256, compiler;
 };
+
+// The firmware archive targets, and the one a board links.
+inline constexpr const char* archive_targets[] = {"host-sitl", "cortex-m4f"};
 
 struct Manifest {
   std::string gnclab_version;  // of the gnclab that wrote it

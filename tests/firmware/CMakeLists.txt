@@ -19,8 +19,8 @@ target_compile_definitions(test_firmware PRIVATE
 
 # ---- images the in-the-loop tests fly, built with the project ---------------------------------
 # Each is `gnclab firmware build` into the folder the flying command uses, so a test only finds
-# its image up to date. Rebuilt when gnclab (which holds the generator and every built-in
-# plugin's static build), a firmware source or the scenario changes. Without the Arm toolchain
+# its image up to date. Rebuilt when gnclab (which holds the generator), a built-in plugin's
+# firmware archive, a firmware source or the scenario changes. Without the Arm toolchain
 # the Cortex-M4F images are skipped here and their tests fail, saying what to install.
 option(GNCLAB_FIRMWARE_TEST_IMAGES "Build the firmware images the firmware tests fly" ON)
 find_program(GNCLAB_ARM_GXX arm-none-eabi-g++)
@@ -32,10 +32,18 @@ set(sim3 "scenarios/representative/sim3_full_lqr_waypoints.toml")
 set(images "")
 function(gnc_test_image scenario board folder)
   set(stamp "${folder}/image.stamp")
+  set(archive cortex-m4f)
+  if(board STREQUAL "sitl")
+    set(archive host-sitl)
+  endif()
+  set(archives "")
+  foreach(library gnc_guidance gnc_controllers gnc_estimators gnc_lqr)
+    list(APPEND archives ${library}_firmware_archives "${GNCLAB_BUILTIN_PLUGIN_DIR}/${library}.${archive}.a")
+  endforeach()
   add_custom_command(OUTPUT "${stamp}"
     COMMAND gnclab firmware build "${scenario}" --board ${board} -o "${folder}"
     COMMAND "${CMAKE_COMMAND}" -E touch "${stamp}"
-    DEPENDS gnclab gnc_guidance gnc_controllers gnc_estimators gnc_lqr ${firmware_inputs}
+    DEPENDS gnclab ${archives} ${firmware_inputs}
             "${PROJECT_SOURCE_DIR}/${scenario}"
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
     COMMENT "Firmware image: ${scenario} for ${board}" VERBATIM)
@@ -76,6 +84,12 @@ gnc_firmware_test(installed_gnclab_builds_images_alone bash "${here}/installed_s
   "${CMAKE_BINARY_DIR}" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(firmware.installed_gnclab_builds_images_alone PROPERTIES LABELS pil TIMEOUT 600
   SKIP_RETURN_CODE 77)
+# Out-of-tree C and C++ plugins, built against the installed prefix alone, in run, SITL and PIL;
+# a stale and a missing archive refused.
+gnc_firmware_test(out_of_tree_plugins_fly_in_sitl_and_pil bash "${here}/out_of_tree_firmware.sh"
+  "${CMAKE_BINARY_DIR}" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(firmware.out_of_tree_plugins_fly_in_sitl_and_pil PROPERTIES LABELS pil TIMEOUT 900
+  SKIP_RETURN_CODE 77 RESOURCE_LOCK gnclab_install)
 # firmware build takes a compare file's variant and seed, as gnclab run does.
 gnc_firmware_test(build_a_variant sh -c "\"$0\" firmware build tests/compare/scenarios/identical.toml --variant b --seed 2 --board sitl -o \"$1\" && test -x \"$1/build-sitl/gnclab_firmware\""
   $<TARGET_FILE:gnclab> "${out}/variant")
@@ -100,18 +114,18 @@ gnc_firmware_test(nano33ble_budget.sim3 $<TARGET_FILE:gnclab> firmware build ${s
   --board nano33ble -o "${out}/sim3/nano33ble")
 set_tests_properties(firmware.nano33ble_budget.sim3 PROPERTIES
   PASS_REGULAR_EXPRESSION "flash [0-9]+ B .* of 256 KiB budget.*RAM [0-9]+ B .* of 64 KiB budget")
-# The image holds the static descriptors of exactly the scenario's plugins (gc-sections drops
-# the others of their libraries).
-gnc_firmware_test(image_holds_exactly_the_selected_plugins sh "${here}/image_plugins.sh"
-  "${out}/demo/pil/image/build-qemu-an386/gnclab_firmware.elf"
-  "gnc_plugin_descriptor_PidCascaded gnc_plugin_descriptor_Verbatim gnc_plugin_descriptor_Waypoint")
+# The image links the archives of exactly the libraries holding the scenario's plugins, their
+# descriptors in flash.
+gnc_firmware_test(image_links_exactly_the_selected_libraries sh "${here}/image_plugins.sh"
+  "${out}/demo/pil/image/build-qemu-an386/gnclab_firmware.elf" "gnc_guidance gnc_estimators gnc_controllers")
 
 # ---- bad input ---------------------------------------------------------------------------------
 set(fixtures "${CMAKE_BINARY_DIR}/tests/host/fixtures")
-gnc_firmware_test(plugin_without_static_build_is_refused "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
-  "init_fails\\.toml:11:[0-9]+: controller 'test\\.init_fails' has no static build"
+# (The fixture library is built with NO_FIRMWARE.)
+gnc_firmware_test(plugin_without_archive_is_refused "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
+  "init_fails\\.toml:11:[0-9]+: controller 'test\\.init_fails' has no host-sitl archive, so it cannot go into a sitl image"
   -- $<TARGET_FILE:gnclab> firmware build tests/cli/bad/init_fails.toml --board sitl -o "${out}/refused")
-set_tests_properties(firmware.plugin_without_static_build_is_refused PROPERTIES
+set_tests_properties(firmware.plugin_without_archive_is_refused PROPERTIES
   ENVIRONMENT "GNC_PLUGIN_PATH=${fixtures}/faulty")
 gnc_firmware_test(usage_unknown_board "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 2
   "unknown board 'arduino'" -- $<TARGET_FILE:gnclab> firmware build ${demo} --board arduino)

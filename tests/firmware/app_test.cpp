@@ -2,6 +2,7 @@
 // (hello, plugin and signal lists, one motor frame per sensor frame), commands and boot errors.
 #include <cstring>
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 #include <limits>
 #include <string>
 #include <vector>
@@ -69,13 +70,13 @@ firmware::StaticImage image_with(const firmware::StaticPlugin* plugins, uint32_t
 }
 
 const firmware::StaticPlugin plugins[] = {
-    {&gnc_plugin_descriptor_TestHold, "test.hold", "guidance", link::Role::guidance, nullptr, 0,
+    {&test_plugins_entry, "test_plugins", "test.hold", "guidance", link::Role::guidance, nullptr, 0,
      storage[0], 256, 16},
-    {&gnc_plugin_descriptor_TestBaro, "test.baro", "navigation[0]", link::Role::navigation,
+    {&test_plugins_entry, "test_plugins", "test.baro", "navigation[0]", link::Role::navigation,
      nullptr, 0, storage[1], 256, 16},
-    {&gnc_plugin_descriptor_TestTrim, "test.trim", "controller", link::Role::controller, gain_one,
+    {&test_plugins_entry, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one,
      1, storage[2], 256, 16},
-    {&gnc_plugin_descriptor_TestTrim, "test.trim", "recovery_controller",
+    {&test_plugins_entry, "test_plugins", "test.trim", "recovery_controller",
      link::Role::recovery_controller, gain_two, 1, storage[3], 256, 16},
 };
 
@@ -170,7 +171,7 @@ TEST_CASE("firmware app: a stop command turns the motors off at once") {
 TEST_CASE("firmware app: a plugin whose init fails stops the boot with its reason") {
   const firmware::StaticPlugin failing[] = {
       plugins[0], plugins[1],
-      {&gnc_plugin_descriptor_TestFailing, "test.failing", "controller", link::Role::controller,
+      {&test_plugins_entry, "test_plugins", "test.failing", "controller", link::Role::controller,
        nullptr, 0, storage[4], 256, 16}};
   const firmware::StaticImage image = image_with(failing, 3, false);
   FakeHal hal;
@@ -185,17 +186,58 @@ TEST_CASE("firmware app: a plugin whose init fails stops the boot with its reaso
   CHECK(hal.sent<link::MotorFrame>().empty());  // nothing flies
 }
 
-TEST_CASE("firmware app: an image that does not match its plugins' static builds does not boot") {
-  const firmware::StaticPlugin wrong[] = {
-      plugins[0], plugins[1],
-      {&gnc_plugin_descriptor_TestTrim, "test.other", "controller", link::Role::controller,
-       gain_one, 1, storage[2], 8, 16}};
-  const firmware::StaticImage image = image_with(wrong, 3, false);
+// Boots an image whose controller is `controller` and returns the one message it sends.
+std::string refused(const firmware::StaticPlugin& controller) {
+  const firmware::StaticPlugin with[] = {plugins[0], plugins[1], controller};
+  const firmware::StaticImage image = image_with(with, 3, false);
   FakeHal hal;
   firmware::Firmware fw(hal, image);
   CHECK(!fw.boot());
+  CHECK(hal.sent<link::MotorFrame>().empty());
   REQUIRE(hal.sent<link::Text>().size() == 1);
-  CHECK(std::string(hal.sent<link::Text>()[0].text).find("rebuild the image") != std::string::npos);
+  return hal.sent<link::Text>()[0].text;
+}
+
+TEST_CASE("firmware app: an image whose archives do not match its registry does not boot") {
+  SUBCASE("the library does not provide the plugin") {
+    CHECK(refused({&test_plugins_entry, "test_plugins", "test.other", "controller", link::Role::controller,
+                   gain_one, 1, storage[2], 256, 16}) ==
+          "test.other: test_plugins's archive does not provide it; rebuild the archive and the image");
+  }
+  SUBCASE("too little instance memory") {
+    CHECK(refused({&test_plugins_entry, "test_plugins", "test.trim", "controller", link::Role::controller,
+                   gain_one, 1, storage[2], 2, 16})
+              .starts_with("test.trim: needs "));
+  }
+  SUBCASE("built for a newer ABI minor than the image's") {
+    static gnc_plugin_entry newer = test_plugins_entry;
+    newer.abi_minor = GNC_ABI_MINOR + 1;
+    CHECK(refused({&newer, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one, 1,
+                   storage[2], 256, 16}) ==
+          fmt::format("test.trim: test_plugins was built for plugin ABI 1.{0}, this image has 1.{1}; build the "
+                      "image with a gnclab of ABI 1.{0} or later", GNC_ABI_MINOR + 1, GNC_ABI_MINOR));
+  }
+  SUBCASE("built with other struct layouts") {
+    static gnc_plugin_entry other = test_plugins_entry;
+    other.layout.state += 4;
+    CHECK(refused({&other, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one, 1,
+                   storage[2], 256, 16})
+              .find("other struct layouts") != std::string::npos);
+  }
+}
+
+TEST_CASE("firmware app: a plugin built at an older ABI minor boots (its structs are prefixes of the image's)") {
+  static gnc_plugin_entry older = test_plugins_entry;
+  older.abi_minor = 0;
+  older.layout.vehicle -= 16;  // 1.0 had no rotor_spin
+  older.layout.host -= 16;     // nor abi_minor and report_mission
+  const firmware::StaticPlugin with[] = {
+      plugins[0], plugins[1],
+      {&older, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one, 1, storage[2], 256, 16}};
+  const firmware::StaticImage image = image_with(with, 3, false);
+  FakeHal hal;
+  firmware::Firmware fw(hal, image);
+  CHECK(fw.boot());
 }
 
 TEST_CASE("firmware app: the motor pulses follow the image's ESC profile ([vehicle.esc])") {

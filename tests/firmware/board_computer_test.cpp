@@ -29,7 +29,7 @@ struct FakeBoardRun {
 
   explicit FakeBoardRun(const char* mode) : registry(builtin()), scenario(demo(registry)) {
     image = {firmware::Board::sitl, GNCLAB_FAKE_BOARD, std::nullopt,
-             firmware::generate_image(scenario)};
+             firmware::generate_image(scenario), {}};
     const std::string config = fmt::format("{:08x} {} {}", image.generated.image_id,
                                            image.generated.plugin_ids.size(), mode);
     ::setenv("GNC_FAKE_BOARD", config.c_str(), 1);

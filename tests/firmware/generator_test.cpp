@@ -1,14 +1,16 @@
 // The static registry generated from a scenario: exactly its plugins, exact parameter values,
-// a stable image id, and a clear error for a plugin without a static build.
+// a stable image id; each library's firmware archive found from its manifest, and a clear error
+// for a missing, changed or stale one.
 #include <doctest/doctest.h>
 #include <fmt/format.h>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include "common/error.hpp"
 #include "firmware/generator.hpp"
-#include "firmware/static_catalog.hpp"
+#include "plugins/manifest.hpp"
 #include "plugins/registry.hpp"
 #include "scenario/scenario.hpp"
 #include "scratch.hpp"
@@ -39,18 +41,22 @@ TEST_CASE("firmware registry: the generated table holds exactly the scenario's p
   const firmware::GeneratedImage image = firmware::generate_image(sc);
   CHECK(image.plugin_ids == std::vector<std::string>{"gnclab.go_to_point", "gnclab.verbatim",
                                                      "gnclab.pid_cascaded", "gnclab.pid_inner"});
-  CHECK(image.plugin_symbols[2] == "gnc_plugin_descriptor_PidCascaded");
+  CHECK(image.plugin_libraries ==
+        std::vector<std::string>{"gnc_guidance", "gnc_estimators", "gnc_controllers", "gnc_controllers"});
+  REQUIRE(image.libraries.size() == 3);
+  CHECK(image.libraries[2].symbol == "gnclab_plugin_entry_gnc_controllers");
   const std::string& src = image.registry_source;
-  CHECK(count(src, "extern \"C\" const gnc_plugin_descriptor ") == 4);
-  CHECK(count(src, "&gnc_plugin_descriptor_") == 4);
+  CHECK(count(src, "extern \"C\" const gnc_plugin_entry gnclab_plugin_entry_") == 3);
+  CHECK(count(src, "{&gnclab_plugin_entry_") == 4);
   CHECK(src.find("link::Role::recovery_controller") != std::string::npos);
   CHECK(src.find("\"recovery_controller\"") != std::string::npos);
-  CHECK(src.find("gnc_plugin_descriptor_Waypoint") == std::string::npos);
-  // Only the libraries holding the selected plugins are compiled into the image.
-  CHECK(image.plugins_cmake.find("pid_cascaded.cpp") != std::string::npos);
-  CHECK(image.plugins_cmake.find("verbatim.cpp") != std::string::npos);
-  CHECK(image.plugins_cmake.find("riccati.cpp") == std::string::npos);
-  CHECK(image.plugins_cmake.find("eigen3") != std::string::npos);  // the flight core needs it
+  CHECK(src.find("gnc_lqr") == std::string::npos);
+  // Only the libraries holding the selected plugins are linked into the image.
+  const std::string cmake = firmware::plugins_cmake(firmware::find_archives(image, "host-sitl", "sitl"));
+  CHECK(cmake.find("gnc_controllers.host-sitl.a") != std::string::npos);
+  CHECK(cmake.find("gnc_estimators.host-sitl.a") != std::string::npos);
+  CHECK(cmake.find("gnc_lqr") == std::string::npos);
+  CHECK(cmake.find("eigen3") != std::string::npos);  // the flight core needs it
 }
 
 TEST_CASE("firmware registry: parameters and vehicle and flight settings are baked bit-exactly") {
@@ -111,23 +117,84 @@ TEST_CASE("firmware registry: the image id is the same for the same scenario and
   CHECK(image.registry_source.find(fmt::format("0x{:08x}u", image.image_id)) != std::string::npos);
 }
 
-TEST_CASE("firmware registry: a plugin without a static build is an error naming it and where it was chosen") {
-  plugins::Registry registry = builtin_registry();
-  registry.add_static(&gnc_plugin_descriptor_TestTrim, "the test program");
-  const scenario::Scenario sc = scenario::load_scenario(
-      GNCLAB_SOURCE_DIR "/tests/firmware/scenarios/no_static_build.toml", registry);
-  CHECK_THROWS_WITH_AS(firmware::generate_image(sc),
-                       doctest::Contains("no_static_build.toml:13:1: controller 'test.trim' has no "
-                                         "static build"),
-                       Error);
+namespace {
+
+// A copy of the built-in guidance and controller libraries (with manifests and archives) in a
+// scratch folder, and a scenario selecting one plugin of each from there.
+struct CopiedLibraries {
+  std::filesystem::path folder = gnc::test::scratch_file("archives");
+  plugins::Registry registry;
+  std::filesystem::path scenario_file = folder / "scenario.toml";
+  CopiedLibraries() {
+    namespace fs = std::filesystem;
+    fs::create_directories(folder);
+    for (const fs::directory_entry& e : fs::directory_iterator(GNCLAB_BUILTIN_PLUGIN_DIR)) {
+      const std::string name = e.path().filename().string();
+      if (name.starts_with("gnc_guidance.") || name.starts_with("gnc_controllers."))
+        fs::copy_file(e.path(), folder / name, fs::copy_options::overwrite_existing);
+    }
+    std::ofstream(scenario_file) << "[vehicle]\npreset = \"thesis-quad\"\n[simulation]\nduration_s = 6.0\n"
+                                    "[guidance]\nplugin = "
+                                    "\"gnclab.go_to_point\"\n[controller]\nplugin = \"gnclab.pid_cascaded\"\n";
+    registry.add_folder(folder);
+  }
+  firmware::GeneratedImage image() { return firmware::generate_image(scenario::load_scenario(scenario_file, registry)); }
+  void edit_manifest(const std::function<void(plugins::Manifest&)>& edit) {
+    const auto file = folder / "gnc_controllers.manifest.json";
+    plugins::Manifest m = plugins::read_manifest(file);
+    edit(m);
+    std::ofstream(file, std::ios::trunc) << plugins::to_json(m);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("firmware registry: each library's archive for the board is found beside it, and a missing, "
+          "changed or stale one is refused naming the plugin and where it was chosen") {
+  CopiedLibraries copied;
+  const auto archive = copied.folder / "gnc_controllers.host-sitl.a";
+  const std::vector<firmware::ImageArchive> found = firmware::find_archives(copied.image(), "host-sitl", "sitl");
+  REQUIRE(found.size() == 2);
+  CHECK(found[1].file == archive);
+  CHECK(found[1].compiler.starts_with("GNU "));
+
+  SUBCASE("stale: built from other sources than the library") {
+    copied.edit_manifest([](plugins::Manifest& m) { m.sources_sha256 = std::string(64, 'a'); });
+    CHECK_THROWS_WITH_AS(firmware::find_archives(copied.image(), "host-sitl", "sitl"),
+                         doctest::Contains(("scenario.toml:8:1: controller 'gnclab.pid_cascaded': its host-sitl "
+                                            "archive " + archive.string() + " is stale").c_str()),
+                         Error);
+  }
+  SUBCASE("none for the board") {
+    copied.edit_manifest([](plugins::Manifest& m) {
+      std::erase_if(m.targets, [](const plugins::ManifestTarget& t) { return t.target == "cortex-m4f"; });
+    });
+    CHECK_THROWS_WITH_AS(firmware::find_archives(copied.image(), "cortex-m4f", "nano33ble"),
+                         doctest::Contains("controller 'gnclab.pid_cascaded' has no cortex-m4f archive, so it "
+                                           "cannot go into a nano33ble image"),
+                         Error);
+  }
+  SUBCASE("missing") {
+    std::filesystem::remove(archive);
+    CHECK_THROWS_WITH_AS(firmware::find_archives(copied.image(), "host-sitl", "sitl"),
+                         doctest::Contains(("its host-sitl archive " + archive.string() + " is missing").c_str()), Error);
+  }
+  SUBCASE("changed since it was indexed") {
+    std::ofstream(archive, std::ios::app) << "x";
+    CHECK_THROWS_WITH_AS(firmware::find_archives(copied.image(), "host-sitl", "sitl"),
+                         doctest::Contains("changed since it was indexed"), Error);
+  }
 }
 
-TEST_CASE("firmware registry: every built-in plugin has a static build in the catalog") {
-  plugins::Registry registry = builtin_registry();
-  for (const plugins::Plugin* p : registry.all()) {
-    const firmware::CatalogPlugin* s = firmware::find_static_plugin(p->descriptor->id);
-    REQUIRE_MESSAGE(s, p->descriptor->id);
-    CHECK(s->descriptor->param_count == p->descriptor->param_count);
-    CHECK(s->descriptor->kind == p->descriptor->kind);
+TEST_CASE("firmware registry: every built-in library has current host-sitl and cortex-m4f archives") {
+  for (const char* library : {"gnc_guidance", "gnc_controllers", "gnc_estimators", "gnc_lqr"}) {
+    const plugins::Manifest m =
+        plugins::read_manifest(std::filesystem::path(GNCLAB_BUILTIN_PLUGIN_DIR) / (std::string(library) + ".manifest.json"));
+    for (const char* target : plugins::archive_targets) {
+      const plugins::ManifestTarget* t = m.target(target);
+      REQUIRE_MESSAGE(t, library, " ", target);
+      CHECK(t->sources_sha256 == m.sources_sha256);
+      CHECK(plugins::file_sha256(std::filesystem::path(GNCLAB_BUILTIN_PLUGIN_DIR) / t->file) == t->sha256);
+    }
   }
 }

@@ -70,3 +70,13 @@ GNC_PLUGIN(TestHold)
 GNC_PLUGIN(TestBaro)
 GNC_PLUGIN(TestTrim)
 GNC_PLUGIN(TestFailing)
+
+namespace {
+const gnc_plugin_descriptor* const all[] = {&gnc_plugin_descriptor_TestHold, &gnc_plugin_descriptor_TestBaro,
+                                            &gnc_plugin_descriptor_TestTrim, &gnc_plugin_descriptor_TestFailing};
+uint32_t count() { return 4; }
+const gnc_plugin_descriptor* at(uint32_t index) { return index < 4 ? all[index] : nullptr; }
+}  // namespace
+
+const gnc_plugin_entry test_plugins_entry = {GNC_ABI_MAJOR, GNC_ABI_MINOR, sizeof(gnc_plugin_entry),
+                                             GNC_ABI_LAYOUT_INIT, &count, &at};

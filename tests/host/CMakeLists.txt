@@ -16,7 +16,8 @@ set_target_properties(fixture_not_a_plugin PROPERTIES PREFIX "" OUTPUT_NAME not_
 file(WRITE "${fixtures}/not_a_library/notes.so" "this is a text file with a .so name\n")
 gnc_add_plugin(duplicate_one SOURCES fixtures/duplicate.cpp OUTPUT_DIRECTORY "${fixtures}/duplicates")
 gnc_add_plugin(duplicate_two SOURCES fixtures/duplicate.cpp OUTPUT_DIRECTORY "${fixtures}/duplicates")
-gnc_add_plugin(faulty SOURCES fixtures/faulty.cpp OUTPUT_DIRECTORY "${fixtures}/faulty")
+# No firmware archives: a library the firmware build must refuse (firmware.plugin_without_archive_is_refused).
+gnc_add_plugin(faulty SOURCES fixtures/faulty.cpp OUTPUT_DIRECTORY "${fixtures}/faulty" NO_FIRMWARE)
 gnc_add_plugin(marks_its_loading SOURCES fixtures/marks_its_loading.cpp OUTPUT_DIRECTORY "${fixtures}/marks")
 # Built without gnc_add_plugin's -z defs, so the missing symbol surfaces only at load time.
 file(GENERATE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/unresolved_entry.cpp"
