@@ -2,8 +2,9 @@
 # The ABI's compatibility promise, as a plugin author meets it: one C source (the pure-C example,
 # plugin_api/examples/hover_pd_c) built out of the tree against the installed package, once
 # with the 1.0 header as it was published (tests/abi/plugin_api_1_0) and once with the current
-# 1.1 header, each flown by the installed 1.1 host. Both load, both fly the same flight to the
-# bit; the 1.1 build sees the host's minor, the 1.0 build behaves as 1.0.
+# 1.1 header, each flown by the installed 1.1 host, in the simulator and in a SITL image. Both
+# load, both fly the same flight to the bit (and SITL the simulator's, byte for byte); the 1.1
+# build sees the host's minor, the 1.0 build behaves as 1.0.
 # usage: abi_conformance.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1 src=$2
@@ -20,11 +21,17 @@ for minor in 1.0 1.1; do
     -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS="$flags" >/dev/null
   cmake --build "$work/build-$minor" >/dev/null
   mkdir "$work/drop-$minor"
-  cp "$work/build-$minor/example_hover_pd_c.so" "$work/build-$minor/example_hover_pd_c.manifest.json" "$work/drop-$minor/"
+  cp "$work/build-$minor"/example_hover_pd_c.{so,manifest.json,host-sitl.a} "$work/drop-$minor/"
   GNC_PLUGIN_PATH="$work/drop-$minor" "$gnclab" plugins --json >"$work/plugins-$minor.json"
   GNC_PLUGIN_PATH="$work/drop-$minor" "$gnclab" run "$src/tests/abi/fly_example_c.toml" \
     -o "$work/out-$minor" >/dev/null
   "$gnclab" log export "$work/out-$minor" --csv >/dev/null  # log.csv: the flight-tick table
+  # The same build in a SITL image (its host-sitl archive): the board's registry takes the 1.0
+  # plugin as the host does, and the flight is the simulator's, byte for byte.
+  GNC_PLUGIN_PATH="$work/drop-$minor" "$gnclab" firmware sitl "$src/tests/abi/fly_example_c.toml" \
+    -o "$work/sitl-$minor" >/dev/null
+  cmp "$work/out-$minor/log.ulg" "$work/sitl-$minor/log.ulg" ||
+    { echo "the $minor build flies differently in SITL than in gnclab run"; exit 1; }
 done
 
 python3 - "$work" <<'PY'
@@ -44,5 +51,5 @@ for a, b in zip(logs["1.0"], logs["1.1"]):
 z = float(logs["1.1"][-1]["z_m"])
 assert abs(z + 1.0) < 0.05, f"final z {z}, expected -1 +- 0.05"
 print(f"ABI 1.0 and 1.1 builds of one C source flew identical flights ({len(logs['1.1'])} rows, "
-      f"final height {-z:.4f} m); host_abi_minor 0 and 1")
+      f"final height {-z:.4f} m), in gnclab run and in SITL; host_abi_minor 0 and 1")
 PY

@@ -16,10 +16,19 @@ target_compile_definitions(bench_compare PRIVATE
   GNCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GNCLAB_BUILTIN_PLUGIN_DIR="${GNCLAB_BUILTIN_PLUGIN_DIR}")
 add_dependencies(bench_compare gnc_guidance gnc_controllers gnc_estimators)
 
-# Instructions per flight step on the Cortex-M4F under QEMU -icount (needs the Arm toolchain
-# and QEMU); run on demand: build/bin/bench_firmware [--duration S] [SCENARIO...]
+# Flash, RAM and instructions per flight step on the Cortex-M4F under QEMU -icount (needs the
+# Arm toolchain and QEMU); run on demand: build/bin/bench_firmware [--duration S] [SCENARIO...].
+# Its default set includes a scenario of the two out-of-tree example plugins, built here with
+# gnc_add_plugin as their authors' projects do (plugin_api/examples), outside the plugin folders.
+set(bench_plugins "${CMAKE_CURRENT_BINARY_DIR}/plugins")
+gnc_add_plugin(example_hover_pd_c C SOURCES "${PROJECT_SOURCE_DIR}/plugin_api/examples/hover_pd_c/hover_pd.c"
+  OUTPUT_DIRECTORY "${bench_plugins}")
+gnc_add_plugin(example_height_ab SOURCES "${PROJECT_SOURCE_DIR}/plugin_api/examples/height_ab/height_ab.cpp"
+  OUTPUT_DIRECTORY "${bench_plugins}")
+target_link_libraries(example_height_ab PRIVATE Eigen3::Eigen)
 add_executable(bench_firmware bench_firmware.cpp)
 target_link_libraries(bench_firmware PRIVATE gnclab_firmware_host fmt::fmt)
-target_compile_definitions(bench_firmware PRIVATE
-  GNCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GNCLAB_BUILTIN_PLUGIN_DIR="${GNCLAB_BUILTIN_PLUGIN_DIR}")
-add_dependencies(bench_firmware gnc_guidance gnc_controllers gnc_estimators gnc_lqr)
+target_compile_definitions(bench_firmware PRIVATE GNCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GNCLAB_BUILTIN_PLUGIN_DIR="${GNCLAB_BUILTIN_PLUGIN_DIR}" GNCLAB_BENCH_PLUGIN_DIR="${bench_plugins}")
+add_dependencies(bench_firmware gnc_guidance gnc_controllers gnc_estimators gnc_lqr example_hover_pd_c
+  example_height_ab)

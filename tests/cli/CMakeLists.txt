@@ -44,8 +44,10 @@ cli_error(not_a_plugin 1 "^gnclab: error: .*not_a_plugin\\.so: not a gnclab plug
 cli_error(null_unit_spec 1 "^gnclab: error: .*bad_spec_1\\.so: plugin #0 'test\\.bad_spec': parameter 'gain': unit is NULL"
           COMMAND plugins index ${fixtures}/bad_spec_1)
 cli_error(index_missing_path 1 "^gnclab: error: '/nonexistent/x\\.so' does not exist" COMMAND plugins index /nonexistent/x.so)
-cli_error(usage_index_sources_for_a_folder 2 "^gnclab plugins index: --sources describes one library"
+cli_error(usage_index_sources_for_a_folder 2 "^gnclab plugins index: --sources and --archive describe one library"
           COMMAND plugins index ${fixtures}/duplicates --sources CMakeLists.txt)
+cli_error(usage_index_unknown_archive_target 2 "^gnclab plugins index: --archive 'arduino=x.a': expected TARGET=FILE with TARGET one of host-sitl, cortex-m4f"
+          COMMAND plugins index ${fixtures}/duplicates/duplicate_one.so --archive arduino=x.a)
 # A library without a manifest is one warning and disables nothing else (exit 0, the built-ins
 # listed or flown).
 cli_error(library_without_manifest 0 "^gnclab: warning: skipped .*wrong_abi\\.so: no manifest \\(wrong_abi\\.manifest\\.json\\); gnclab loads only indexed libraries: run `gnclab plugins index .*wrong_abi`"
