@@ -23,6 +23,13 @@ static bool layout_fits(const gnc_abi_layout& l) {
 }
 
 const gnc_plugin_descriptor* Registry::find(const StaticPlugin& p, char* text, std::size_t size) {
+  if (p.descriptor) {
+    if (p.descriptor->struct_size == sizeof(gnc_plugin_descriptor) && std::strcmp(p.descriptor->id, p.id) == 0)
+      return p.descriptor;
+    std::snprintf(text, size, "%s: %s's archive gives another plugin in its place; rebuild the archive "
+                  "and the image", p.id, p.library_name);
+    return nullptr;
+  }
   const gnc_plugin_entry& e = *p.library;
   if (e.abi_major != GNC_ABI_MAJOR || e.abi_minor > GNC_ABI_MINOR) {
     std::snprintf(text, size, "%s: %s was built for plugin ABI %u.%u, this image has %u.%u; "

@@ -14,9 +14,11 @@
 namespace gnc::firmware {
 
 struct StaticPlugin {
-  // The entry of the plugin library's firmware archive (gnclab_plugin_entry_<library>), which
-  // boot asks for the descriptor of `id`.
+  // The plugin in its library's firmware archive: its own descriptor (gnclab_plugin_<library>_<i>)
+  // where the archive has one, else the library's entry (gnclab_plugin_entry_<library>), which
+  // boot asks for the descriptor of `id`. Exactly one is set.
   const gnc_plugin_entry* library;
+  const gnc_plugin_descriptor* descriptor;
   const char* library_name;
   const char* id;                           // what the scenario selected
   const char* slot;                         // "guidance", "navigation[0]", "controller", ...

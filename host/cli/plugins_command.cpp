@@ -172,6 +172,7 @@ struct IndexArgs {
   std::string flags;
   std::string archive;  // TARGET=FILE
   std::string compiler;
+  uint32_t plugin_symbols = 0;
 };
 
 // The archive targets of the manifest `library` had (an unreadable or missing one has none):
@@ -209,8 +210,11 @@ int index_archive(const fs::path& library, const IndexArgs& a) {
   const fs::path file = plugins::manifest_path(library);
   plugins::Manifest m = plugins::read_manifest(file);
   std::erase_if(m.targets, [&](const plugins::ManifestTarget& t) { return t.target == target; });
+  if (a.plugin_symbols != 0 && a.plugin_symbols != m.plugins.size())
+    throw Error(fmt::format("--plugin-symbols {}: {} lists {} plugins; the archive must give each one a symbol, or none",
+                            a.plugin_symbols, file.string(), m.plugins.size()));
   m.targets.push_back({target, archive.filename().string(), plugins::file_sha256(archive),
-                       plugins::sources_sha256(a.sources, a.flags), a.compiler});
+                       plugins::sources_sha256(a.sources, a.flags), a.compiler, a.plugin_symbols});
   write_text_file(file, plugins::to_json(m));
   fmt::print("indexed {}: {} archive {}\n", library.string(), target, archive.filename().string());
   return exit_codes::ok;
@@ -285,6 +289,9 @@ Action add_plugins_command(CLI::App& gnclab) {
                     "record a firmware archive of the library instead (gnc_add_plugin() does): "
                     "host-sitl=FILE or cortex-m4f=FILE, with --sources, --flags and --compiler")
       ->type_name("TARGET=FILE");
+  index->add_option("--plugin-symbols", i->plugin_symbols,
+                    "with --archive: how many plugins it gives a symbol gnclab_plugin_<library>_<i> (0: none)")
+      ->type_name("N");
   index->add_option("--compiler", i->compiler, "the compiler that built the --archive, e.g. \"GNU 12.2.1\"")
       ->type_name("TEXT");
 

@@ -115,7 +115,7 @@ BuiltImage build_image(const scenario::Scenario& sc, Board board, const fs::path
   image.archives = find_archives(image.generated, archive_target(board), board_name(board));
   const std::vector<ImageArchive>& archives = image.archives;
   const fs::path generated = folder / "generated";
-  write_generated(image.generated, plugins_cmake(archives), generated);
+  write_generated(registry_source(image.generated, archives), plugins_cmake(archives), generated);
 
   const std::string name = board_name(board);
   const fs::path build = folder / ("build-" + name);

@@ -90,6 +90,7 @@ std::string to_json(const Manifest& m) {
     if (t.target != "host") {
       target["sources_sha256"] = t.sources_sha256;
       target["compiler"] = t.compiler;
+      target["plugin_symbols"] = t.plugin_symbols;
     }
     targets.push_back(std::move(target));
   }
@@ -158,10 +159,15 @@ Manifest read_manifest(const fs::path& file) {
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const std::string where = fmt::format("targets[{}].", i);
     ManifestTarget t{text(targets[i], "target", where), text(targets[i], "file", where),
-                     text(targets[i], "sha256", where), "", ""};
+                     text(targets[i], "sha256", where), "", "", 0};
     if (t.target != "host") {
       t.sources_sha256 = text(targets[i], "sources_sha256", where);
       t.compiler = text(targets[i], "compiler", where);
+      // (Optional: archives recorded before plugin symbols existed have none.)
+      if (targets[i].contains("plugin_symbols")) t.plugin_symbols = count(targets[i], "plugin_symbols", where);
+      if (t.plugin_symbols != 0 && t.plugin_symbols != m.plugins.size())
+        throw fail(where + "plugin_symbols", fmt::format("{} is neither 0 nor the number of plugins ({})",
+                                                          t.plugin_symbols, m.plugins.size()));
     }
     m.targets.push_back(std::move(t));
   }

@@ -33,6 +33,9 @@ struct ManifestTarget {
   // Archives only: Manifest::sources_sha256 as it was when the archive was built (an archive
   // whose hash is not the manifest's is stale), and the compiler that built it ("GNU 12.2.1").
   std::string sources_sha256, compiler;
+  // How many plugins the archive gives a symbol of their own, gnclab_plugin_<library>_<i> for
+  // Manifest::plugins[i] (0: reach them through the entry, gnclab_plugin_entry_<library>).
+  uint32_t plugin_symbols = 0;
 };
 
 // The firmware archive targets, and the one a board links.

@@ -244,7 +244,7 @@ Manifest manifest_of(const OpenedLibrary& opened, const fs::path& file, std::str
   for (const gnc_plugin_descriptor* d : opened.descriptors)
     m.plugins.push_back({d->id, d->kind, d->name, d->version, d->description});
   m.sources_sha256 = std::move(sources_sha256);
-  m.targets.push_back({"host", file.filename().string(), file_sha256(file), "", ""});
+  m.targets.push_back({"host", file.filename().string(), file_sha256(file), "", "", 0});
   return m;
 }
 

@@ -14,10 +14,12 @@
 #   <name>.host-sitl.a    for the SITL board: the host compiler and the library's own flags
 #   <name>.cortex-m4f.a   for the Cortex-M4F boards, when arm-none-eabi-g++ is on PATH: the
 #                         image's flags (-Os, hard float, no exceptions, no RTTI)
-# Each is one partially linked object (ld -r) whose only global symbol is
-# gnclab_plugin_entry_<name> (<name> with any character outside [A-Za-z0-9_] as '_') and whose
-# descriptors are in its own section gnc_plugins_<name>, so libraries with the same class,
-# helper or template names link into one image side by side. The archives compile the
+# Each is one partially linked object (ld -r) whose only global symbols are its entry
+# gnclab_plugin_entry_<name> (<name> with any character outside [A-Za-z0-9_] as '_') and, in
+# the cortex-m4f archive of C++ plugins, gnclab_plugin_<name>_<i>, the i-th plugin's descriptor
+# (so an image holds only the plugins it selects); its descriptors are in its own section
+# gnc_plugins_<name>. So libraries with the same class, helper or template names link into one
+# image side by side. The archives compile the
 # library's sources and those of the static and object libraries of this project it links, with
 # its include folders and compile definitions (its compile options are host options: they go
 # into the host-sitl archive only).
@@ -181,6 +183,8 @@ find_program(GNCLAB_ARM_LD arm-none-eabi-ld)
 find_program(GNCLAB_ARM_OBJCOPY arm-none-eabi-objcopy)
 find_program(GNCLAB_ARM_AR arm-none-eabi-ar)
 find_program(GNCLAB_ARM_NM arm-none-eabi-nm)
+find_program(GNCLAB_ARM_READELF arm-none-eabi-readelf)
+find_program(GNCLAB_ARM_OBJDUMP arm-none-eabi-objdump)
 
 # The sources of `target` and of the static and object libraries of this project it links.
 function(_gnc_archive_sources target out)
@@ -235,19 +239,20 @@ endfunction()
 
 # One archive from `objects`: partially linked, its descriptors' section and entry renamed after
 # the library, every other symbol made local; then recorded in the library's manifest.
-function(_gnc_archive_command name target objects depends ld objcopy nm ar compiler out)
+function(_gnc_archive_command name target objects depends ld objcopy nm ar readelf objdump compiler out)
   get_property(cmake_dir GLOBAL PROPERTY gnclab_plugin_cmake_dir)
   get_property(gnclab GLOBAL PROPERTY gnclab_executable)
   get_target_property(sources ${name} GNCLAB_INDEX_SOURCES)
   get_target_property(flags ${name} GNCLAB_INDEX_FLAGS)
   _gnc_library_folder(${name} folder)
   set(archive "${folder}/${name}.${target}.a")
+  set(index "${gnclab}" plugins index "$<TARGET_FILE:${name}>" --archive "${target}=${archive}"
+    --compiler "${compiler}" --sources ${sources} --flags "${flags}")
   add_custom_command(OUTPUT "${archive}"
     COMMAND "${CMAKE_COMMAND}" "-DOBJECTS=${objects}" "-DLIBRARY=${name}" "-DLD=${ld}"
-            "-DOBJCOPY=${objcopy}" "-DNM=${nm}" "-DAR=${ar}" "-DOUTPUT=${archive}"
+            "-DOBJCOPY=${objcopy}" "-DNM=${nm}" "-DAR=${ar}" "-DREADELF=${readelf}"
+            "-DOBJDUMP=${objdump}" "-DOUTPUT=${archive}" "-DINDEX=${index}"
             -P "${cmake_dir}/gnclabFirmwareArchive.cmake"
-    COMMAND "${gnclab}" plugins index "$<TARGET_FILE:${name}>" --archive "${target}=${archive}"
-            --compiler "${compiler}" --sources ${sources} --flags "${flags}"
     DEPENDS ${depends} "${cmake_dir}/gnclabFirmwareArchive.cmake"
     COMMENT "Firmware archive ${name}.${target}.a"
     VERBATIM)
@@ -292,7 +297,7 @@ function(_gnc_add_firmware_archives name)
     endif()
     _gnc_archive_command(${name} host-sitl "$<TARGET_OBJECTS:${name}_host_sitl>"
       "${name}_host_sitl;$<TARGET_OBJECTS:${name}_host_sitl>" "${CMAKE_LINKER}" "${CMAKE_OBJCOPY}"
-      "${CMAKE_NM}" "${CMAKE_AR}" "${CMAKE_${language}_COMPILER_ID} ${CMAKE_${language}_COMPILER_VERSION}" host_sitl)
+      "${CMAKE_NM}" "${CMAKE_AR}" "" "" "${CMAKE_${language}_COMPILER_ID} ${CMAKE_${language}_COMPILER_VERSION}" host_sitl)
     list(APPEND archives "${host_sitl}")
   endif()
 
@@ -302,7 +307,7 @@ function(_gnc_add_firmware_archives name)
     -ffunction-sections -fdata-sections -DEIGEN_STACK_ALLOCATION_LIMIT=4096)
   set(cortex_cxx_flags -fno-exceptions -fno-rtti -fno-threadsafe-statics)
   if("cortex-m4f" IN_LIST targets AND GNCLAB_ARM_CXX AND GNCLAB_ARM_CC AND GNCLAB_ARM_LD AND GNCLAB_ARM_OBJCOPY AND GNCLAB_ARM_AR
-     AND GNCLAB_ARM_NM)
+     AND GNCLAB_ARM_NM AND GNCLAB_ARM_READELF AND GNCLAB_ARM_OBJDUMP)
     execute_process(COMMAND "${GNCLAB_ARM_CXX}" -dumpfullversion OUTPUT_VARIABLE arm_version
                     OUTPUT_STRIP_TRAILING_WHITESPACE)
     get_target_property(binary_dir ${name} BINARY_DIR)
@@ -331,7 +336,8 @@ function(_gnc_add_firmware_archives name)
       math(EXPR index "${index} + 1")
     endforeach()
     _gnc_archive_command(${name} cortex-m4f "${objects}" "${objects}" "${GNCLAB_ARM_LD}"
-      "${GNCLAB_ARM_OBJCOPY}" "${GNCLAB_ARM_NM}" "${GNCLAB_ARM_AR}" "GNU ${arm_version}" cortex)
+      "${GNCLAB_ARM_OBJCOPY}" "${GNCLAB_ARM_NM}" "${GNCLAB_ARM_AR}" "${GNCLAB_ARM_READELF}" "${GNCLAB_ARM_OBJDUMP}"
+      "GNU ${arm_version}" cortex)
     list(APPEND archives "${cortex}")
   endif()
 

@@ -114,10 +114,10 @@ gnc_firmware_test(nano33ble_budget.sim3 $<TARGET_FILE:gnclab> firmware build ${s
   --board nano33ble -o "${out}/sim3/nano33ble")
 set_tests_properties(firmware.nano33ble_budget.sim3 PROPERTIES
   PASS_REGULAR_EXPRESSION "flash [0-9]+ B .* of 256 KiB budget.*RAM [0-9]+ B .* of 64 KiB budget")
-# The image links the archives of exactly the libraries holding the scenario's plugins, their
-# descriptors in flash.
-gnc_firmware_test(image_links_exactly_the_selected_libraries sh "${here}/image_plugins.sh"
-  "${out}/demo/pil/image/build-qemu-an386/gnclab_firmware.elf" "gnc_guidance gnc_estimators gnc_controllers")
+# The image holds the descriptors of exactly the scenario's plugins (each reached by its own
+# symbol in its library's cortex-m4f archive, so gc-sections drops the libraries' others).
+gnc_firmware_test(image_holds_exactly_the_selected_plugins sh "${here}/image_plugins.sh"
+  "${out}/demo/pil/image/build-qemu-an386/gnclab_firmware.elf" "PidCascaded Verbatim Waypoint")
 
 # ---- bad input ---------------------------------------------------------------------------------
 set(fixtures "${CMAKE_BINARY_DIR}/tests/host/fixtures")

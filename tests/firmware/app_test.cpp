@@ -70,13 +70,13 @@ firmware::StaticImage image_with(const firmware::StaticPlugin* plugins, uint32_t
 }
 
 const firmware::StaticPlugin plugins[] = {
-    {&test_plugins_entry, "test_plugins", "test.hold", "guidance", link::Role::guidance, nullptr, 0,
+    {&test_plugins_entry, nullptr, "test_plugins", "test.hold", "guidance", link::Role::guidance, nullptr, 0,
      storage[0], 256, 16},
-    {&test_plugins_entry, "test_plugins", "test.baro", "navigation[0]", link::Role::navigation,
+    {&test_plugins_entry, nullptr, "test_plugins", "test.baro", "navigation[0]", link::Role::navigation,
      nullptr, 0, storage[1], 256, 16},
-    {&test_plugins_entry, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one,
+    {&test_plugins_entry, nullptr, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one,
      1, storage[2], 256, 16},
-    {&test_plugins_entry, "test_plugins", "test.trim", "recovery_controller",
+    {&test_plugins_entry, nullptr, "test_plugins", "test.trim", "recovery_controller",
      link::Role::recovery_controller, gain_two, 1, storage[3], 256, 16},
 };
 
@@ -171,7 +171,7 @@ TEST_CASE("firmware app: a stop command turns the motors off at once") {
 TEST_CASE("firmware app: a plugin whose init fails stops the boot with its reason") {
   const firmware::StaticPlugin failing[] = {
       plugins[0], plugins[1],
-      {&test_plugins_entry, "test_plugins", "test.failing", "controller", link::Role::controller,
+      {&test_plugins_entry, nullptr, "test_plugins", "test.failing", "controller", link::Role::controller,
        nullptr, 0, storage[4], 256, 16}};
   const firmware::StaticImage image = image_with(failing, 3, false);
   FakeHal hal;
@@ -200,19 +200,24 @@ std::string refused(const firmware::StaticPlugin& controller) {
 
 TEST_CASE("firmware app: an image whose archives do not match its registry does not boot") {
   SUBCASE("the library does not provide the plugin") {
-    CHECK(refused({&test_plugins_entry, "test_plugins", "test.other", "controller", link::Role::controller,
+    CHECK(refused({&test_plugins_entry, nullptr, "test_plugins", "test.other", "controller", link::Role::controller,
                    gain_one, 1, storage[2], 256, 16}) ==
           "test.other: test_plugins's archive does not provide it; rebuild the archive and the image");
   }
+  SUBCASE("the descriptor symbol is another plugin's") {
+    CHECK(refused({nullptr, &gnc_plugin_descriptor_TestHold, "test_plugins", "test.trim", "controller",
+                   link::Role::controller, gain_one, 1, storage[2], 256, 16}) ==
+          "test.trim: test_plugins's archive gives another plugin in its place; rebuild the archive and the image");
+  }
   SUBCASE("too little instance memory") {
-    CHECK(refused({&test_plugins_entry, "test_plugins", "test.trim", "controller", link::Role::controller,
+    CHECK(refused({&test_plugins_entry, nullptr, "test_plugins", "test.trim", "controller", link::Role::controller,
                    gain_one, 1, storage[2], 2, 16})
               .starts_with("test.trim: needs "));
   }
   SUBCASE("built for a newer ABI minor than the image's") {
     static gnc_plugin_entry newer = test_plugins_entry;
     newer.abi_minor = GNC_ABI_MINOR + 1;
-    CHECK(refused({&newer, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one, 1,
+    CHECK(refused({&newer, nullptr, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one, 1,
                    storage[2], 256, 16}) ==
           fmt::format("test.trim: test_plugins was built for plugin ABI 1.{0}, this image has 1.{1}; build the "
                       "image with a gnclab of ABI 1.{0} or later", GNC_ABI_MINOR + 1, GNC_ABI_MINOR));
@@ -220,7 +225,7 @@ TEST_CASE("firmware app: an image whose archives do not match its registry does 
   SUBCASE("built with other struct layouts") {
     static gnc_plugin_entry other = test_plugins_entry;
     other.layout.state += 4;
-    CHECK(refused({&other, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one, 1,
+    CHECK(refused({&other, nullptr, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one, 1,
                    storage[2], 256, 16})
               .find("other struct layouts") != std::string::npos);
   }
@@ -233,7 +238,7 @@ TEST_CASE("firmware app: a plugin built at an older ABI minor boots (its structs
   older.layout.host -= 16;     // nor abi_minor and report_mission
   const firmware::StaticPlugin with[] = {
       plugins[0], plugins[1],
-      {&older, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one, 1, storage[2], 256, 16}};
+      {&older, nullptr, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one, 1, storage[2], 256, 16}};
   const firmware::StaticImage image = image_with(with, 3, false);
   FakeHal hal;
   firmware::Firmware fw(hal, image);

@@ -78,11 +78,11 @@ class FuzzHal final : public firmware::Hal {
 const gnc_param_value gain_one[] = {{1.0, "", nullptr, 0, 0}};
 alignas(16) unsigned char storage[3][256];
 const firmware::StaticPlugin plugins[] = {
-    {&test_plugins_entry, "test_plugins", "test.hold", "guidance", link::Role::guidance, nullptr, 0,
+    {&test_plugins_entry, nullptr, "test_plugins", "test.hold", "guidance", link::Role::guidance, nullptr, 0,
      storage[0], 256, 16},
-    {&test_plugins_entry, "test_plugins", "test.baro", "navigation[0]", link::Role::navigation,
+    {&test_plugins_entry, nullptr, "test_plugins", "test.baro", "navigation[0]", link::Role::navigation,
      nullptr, 0, storage[1], 256, 16},
-    {&test_plugins_entry, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one,
+    {&test_plugins_entry, nullptr, "test_plugins", "test.trim", "controller", link::Role::controller, gain_one,
      1, storage[2], 256, 16},
 };
 

@@ -44,15 +44,25 @@ TEST_CASE("firmware registry: the generated table holds exactly the scenario's p
   CHECK(image.plugin_libraries ==
         std::vector<std::string>{"gnc_guidance", "gnc_estimators", "gnc_controllers", "gnc_controllers"});
   REQUIRE(image.libraries.size() == 3);
-  CHECK(image.libraries[2].symbol == "gnclab_plugin_entry_gnc_controllers");
-  const std::string& src = image.registry_source;
-  CHECK(count(src, "extern \"C\" const gnc_plugin_entry gnclab_plugin_entry_") == 3);
-  CHECK(count(src, "{&gnclab_plugin_entry_") == 4);
-  CHECK(src.find("link::Role::recovery_controller") != std::string::npos);
-  CHECK(src.find("\"recovery_controller\"") != std::string::npos);
-  CHECK(src.find("gnc_lqr") == std::string::npos);
+  CHECK(image.libraries[2].suffix == "gnc_controllers");
+  CHECK(image.registry_template.find("link::Role::recovery_controller") != std::string::npos);
+  CHECK(image.registry_template.find("\"recovery_controller\"") != std::string::npos);
+  CHECK(image.registry_template.find("gnc_lqr") == std::string::npos);
+  // SITL reaches the plugins through their libraries' entries; the Cortex-M4F image refers to
+  // each selected descriptor alone, so the linker drops the libraries' other plugins.
+  const std::vector<firmware::ImageArchive> sitl = firmware::find_archives(image, "host-sitl", "sitl");
+  const std::string through_entries = firmware::registry_source(image, sitl);
+  CHECK(count(through_entries, "extern \"C\" const gnc_plugin_entry gnclab_plugin_entry_") == 3);
+  CHECK(count(through_entries, "{&gnclab_plugin_entry_") == 4);
+  const std::string direct =
+      firmware::registry_source(image, firmware::find_archives(image, "cortex-m4f", "qemu-an386"));
+  CHECK(count(direct, "extern \"C\" const gnc_plugin_descriptor gnclab_plugin_") == 4);
+  CHECK(count(direct, "{nullptr, &gnclab_plugin_") == 4);
+  CHECK(direct.find("gnclab_plugin_gnc_controllers_1;  // gnclab.pid_cascaded") != std::string::npos);
+  CHECK(direct.find("gnclab_plugin_entry_") == std::string::npos);
+  CHECK(direct.find(fmt::format("0x{:08x}u", image.image_id)) != std::string::npos);  // one id for all boards
   // Only the libraries holding the selected plugins are linked into the image.
-  const std::string cmake = firmware::plugins_cmake(firmware::find_archives(image, "host-sitl", "sitl"));
+  const std::string cmake = firmware::plugins_cmake(sitl);
   CHECK(cmake.find("gnc_controllers.host-sitl.a") != std::string::npos);
   CHECK(cmake.find("gnc_estimators.host-sitl.a") != std::string::npos);
   CHECK(cmake.find("gnc_lqr") == std::string::npos);
@@ -63,7 +73,7 @@ TEST_CASE("firmware registry: parameters and vehicle and flight settings are bak
   plugins::Registry registry = builtin_registry();
   const scenario::Scenario sc =
       scenario::load_scenario(GNCLAB_SOURCE_DIR "/scenarios/demo/hover_waypoints.toml", registry);
-  const std::string& src = firmware::generate_image(sc).registry_source;
+  const std::string& src = firmware::generate_image(sc).registry_template;
   CHECK(src.find("{0x1.999999999999ap-4, \"\", nullptr, 0, 0},  // radius_m") != std::string::npos);
   CHECK(src.find("{0x0p+0, \"hold\", nullptr, 0, 0},  // at_end") != std::string::npos);
   CHECK(src.find("{0x0p+0, \"\", plugin0_param0, 4, 3},  // waypoints_m") != std::string::npos);
@@ -98,7 +108,7 @@ plugin = "gnclab.pid_cascaded"
   std::ofstream(file) << text;
   const scenario::Scenario sc = scenario::load_scenario(file, registry);
   CHECK(sc.esc.grams_per_command[3] == 404.0f);
-  const std::string& src = firmware::generate_image(sc).registry_source;
+  const std::string& src = firmware::generate_image(sc).registry_template;
   const std::string expected = fmt::format(
       "{{{{{:a}f, {:a}f, {:a}f, {:a}f}}, {{{:a}f, {:a}f, {:a}f, {:a}f}}, {:a}f, {:a}f}}", 1.0f, 2.0f,
       3.0f, 4.0f, 401.0f, 402.0f, 403.0f, 404.0f, 0.12f, 241.5f);
@@ -114,7 +124,7 @@ TEST_CASE("firmware registry: the image id is the same for the same scenario and
   b.controller.params[0].array[0] += 1e-9;  // one gain, one part in a billion
   CHECK(firmware::generate_image(a).image_id != firmware::generate_image(b).image_id);
   const firmware::GeneratedImage image = firmware::generate_image(a);
-  CHECK(image.registry_source.find(fmt::format("0x{:08x}u", image.image_id)) != std::string::npos);
+  CHECK(image.registry_template.find(fmt::format("0x{:08x}u", image.image_id)) != std::string::npos);
 }
 
 namespace {
