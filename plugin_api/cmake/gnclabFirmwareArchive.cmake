@@ -19,7 +19,7 @@ function(step)
   endif()
 endfunction()
 
-step("${LD}" -r --force-group-allocation -o "${partial}" ${OBJECTS})
+step("${LD}" -r --force-group-allocation "--unique=.rodata.*" -o "${partial}" ${OBJECTS})
 step("${OBJCOPY}" --rename-section gnc_plugins=gnc_plugins_${suffix}
      --redefine-sym __start_gnc_plugins=__start_gnc_plugins_${suffix}
      --redefine-sym __stop_gnc_plugins=__stop_gnc_plugins_${suffix}
