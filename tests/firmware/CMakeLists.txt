@@ -90,6 +90,20 @@ gnc_firmware_test(out_of_tree_plugins_fly_in_sitl_and_pil bash "${here}/out_of_t
   "${CMAKE_BINARY_DIR}" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(firmware.out_of_tree_plugins_fly_in_sitl_and_pil PROPERTIES LABELS pil TIMEOUT 900
   SKIP_RETURN_CODE 77 RESOURCE_LOCK gnclab_install)
+# Two libraries whose code has the same names (the class, a function, an inline template): one
+# image links both, each running its own code (SITL flies as gnclab run, where each library is
+# loaded apart), and their Cortex-M4F archives link into one image.
+set(same_names "${CMAKE_CURRENT_BINARY_DIR}/same_names")
+gnc_add_plugin(same_names_guidance SOURCES fixtures/same_names_guidance.cpp OUTPUT_DIRECTORY "${same_names}")
+gnc_add_plugin(same_names_controller SOURCES fixtures/same_names_controller.cpp OUTPUT_DIRECTORY "${same_names}")
+add_dependencies(test_firmware same_names_guidance_firmware_archives same_names_controller_firmware_archives)
+gnc_firmware_test(same_names_in_two_libraries_fly_apart.sitl sh "${here}/sitl_equals_host.sh"
+  $<TARGET_FILE:gnclab> tests/firmware/scenarios/same_names.toml "${out}/same_names")
+gnc_firmware_test(same_names_in_two_libraries_fly_apart.cortex_m4f_links $<TARGET_FILE:gnclab> firmware build
+  tests/firmware/scenarios/same_names.toml --board qemu-an386 -o "${out}/same_names/qemu")
+set_tests_properties(firmware.same_names_in_two_libraries_fly_apart.sitl
+  firmware.same_names_in_two_libraries_fly_apart.cortex_m4f_links PROPERTIES
+  ENVIRONMENT "GNC_PLUGIN_PATH=${same_names}" RESOURCE_LOCK firmware_same_names)
 # firmware build takes a compare file's variant and seed, as gnclab run does.
 gnc_firmware_test(build_a_variant sh -c "\"$0\" firmware build tests/compare/scenarios/identical.toml --variant b --seed 2 --board sitl -o \"$1\" && test -x \"$1/build-sitl/gnclab_firmware\""
   $<TARGET_FILE:gnclab> "${out}/variant")
