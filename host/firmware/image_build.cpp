@@ -82,25 +82,6 @@ ImageSize read_size(const fs::path& elf, const fs::path& folder) {
   return size;
 }
 
-// An archive is code for one compiler's runtime and struct layout: the image's compilers
-// (compiler.txt, written by the image project as it is configured) must have built it.
-void check_compilers(const std::vector<ImageArchive>& archives, const fs::path& compiler_file,
-                     const std::string& board) {
-  std::ifstream in(compiler_file);
-  std::vector<std::string> image_compilers;
-  for (std::string line; std::getline(in, line);)
-    if (const std::size_t space = line.find(' '); space != std::string::npos)
-      image_compilers.push_back(line.substr(space + 1));  // "CXX GNU 12.2.1" -> "GNU 12.2.1"
-  if (image_compilers.empty())
-    throw Error(fmt::format("cannot read the image's compilers from {}; delete {} and build again",
-                            compiler_file.string(), compiler_file.parent_path().string()));
-  for (const ImageArchive& a : archives)
-    if (std::find(image_compilers.begin(), image_compilers.end(), a.compiler) == image_compilers.end())
-      throw Error(fmt::format("{}: built by {}, but the {} image is built by {}; rebuild the plugin with the "
-                              "image's compiler (or build the image with the plugin's)", a.file.string(),
-                              a.compiler, board, image_compilers.back()));
-}
-
 }  // namespace
 
 BuiltImage build_image(const scenario::Scenario& sc, Board board, const fs::path& out) {
@@ -149,6 +130,23 @@ BuiltImage build_image(const scenario::Scenario& sc, Board board, const fs::path
     std::ofstream(folder / ("size-" + name + ".txt")) << size_report(image) << "\n";
   }
   return image;
+}
+
+void check_compilers(const std::vector<ImageArchive>& archives, const fs::path& compiler_file,
+                     const std::string& board) {
+  std::ifstream in(compiler_file);
+  std::vector<std::string> image_compilers;
+  for (std::string line; std::getline(in, line);)
+    if (const std::size_t space = line.find(' '); space != std::string::npos)
+      image_compilers.push_back(line.substr(space + 1));  // "CXX GNU 12.2.1" -> "GNU 12.2.1"
+  if (image_compilers.empty())
+    throw Error(fmt::format("cannot read the image's compilers from {}; delete {} and build again",
+                            compiler_file.string(), compiler_file.parent_path().string()));
+  for (const ImageArchive& a : archives)
+    if (std::find(image_compilers.begin(), image_compilers.end(), a.compiler) == image_compilers.end())
+      throw Error(fmt::format("{}: built by {}, but the {} image is built by {}; rebuild the plugin with the "
+                              "image's compiler (or build the image with the plugin's)", a.file.string(),
+                              a.compiler, board, image_compilers.back()));
 }
 
 BuiltImage prebuilt_image(const scenario::Scenario& sc, Board board, const fs::path& path) {

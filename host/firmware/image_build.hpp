@@ -57,6 +57,12 @@ struct BuiltImage {
 BuiltImage build_image(const scenario::Scenario& scenario, Board board,
                        const std::filesystem::path& folder);
 
+// An archive is code for one compiler's runtime and struct layout: throws gnc::Error naming the
+// archive, its compiler and the image's when one of `archives` was built by none of the image's
+// compilers (`compiler_file`: the image project's compiler.txt, lines "C GNU 12.2.0").
+void check_compilers(const std::vector<ImageArchive>& archives, const std::filesystem::path& compiler_file,
+                     const std::string& board);
+
 // An image built before for `board` (by build_image into `folder`, here or on another machine),
 // without building: `folder` is that folder, or the executable itself. The generated registry
 // is SCENARIO's, so the board's hello refuses an image baked from another scenario. Throws

@@ -10,6 +10,7 @@
 
 #include "common/error.hpp"
 #include "firmware/generator.hpp"
+#include "firmware/image_build.hpp"
 #include "plugins/manifest.hpp"
 #include "plugins/registry.hpp"
 #include "scenario/scenario.hpp"
@@ -207,4 +208,17 @@ TEST_CASE("firmware registry: every built-in library has current host-sitl and c
       CHECK(plugins::file_sha256(std::filesystem::path(GNCLAB_BUILTIN_PLUGIN_DIR) / t->file) == t->sha256);
     }
   }
+}
+
+TEST_CASE("firmware build: an archive built by another compiler than the image's is refused, naming both") {
+  const auto file = gnc::test::scratch_file("compiler.txt");
+  std::ofstream(file) << "C GNU 12.2.1\nCXX GNU 12.2.1\n";
+  const firmware::ImageArchive same{"gnc_lqr", "/p/gnc_lqr.cortex-m4f.a", "GNU 12.2.1", {}, false};
+  const firmware::ImageArchive other{"gnc_lqr", "/p/gnc_lqr.cortex-m4f.a", "Clang 14.0.6", {}, false};
+  CHECK_NOTHROW(firmware::check_compilers({same}, file, "qemu-an386"));
+  CHECK_THROWS_WITH_AS(firmware::check_compilers({same, other}, file, "qemu-an386"),
+                       "/p/gnc_lqr.cortex-m4f.a: built by Clang 14.0.6, but the qemu-an386 image is built by "
+                       "GNU 12.2.1; rebuild the plugin with the image's compiler (or build the image with the "
+                       "plugin's)",
+                       Error);
 }
