@@ -243,11 +243,16 @@ void Firmware::send_telemetry(const link::MotorFrame& frame, float time_s) {
   t.tick = frame.tick;
   t.time_s = time_s;
   t.state = frame.state;
+  t.mode = frame.mode;
+  t.saturated = frame.saturated;
   t.estimate = frame.estimate;
   t.reference = frame.reference;
   t.wrench[0] = frame.command.thrust_N;
   for (int i = 0; i < 3; ++i) t.wrench[i + 1] = frame.command.moment_B_N_m[i];
-  for (int i = 0; i < 4; ++i) t.pulse_us[i] = frame.pulse_us[i];
+  for (int i = 0; i < 4; ++i) {
+    t.motor_thrust_N[i] = frame.motor_thrust_N[i];
+    t.pulse_us[i] = frame.pulse_us[i];
+  }
   t.signal_mask = 0;
   uint32_t k = 0;
   for (uint32_t s = 0; s < frame.signal_count; ++s)

@@ -165,15 +165,43 @@ TEST_CASE("firmware link: every message survives encode and decode unchanged") {
   link::Telemetry tel;
   tel.tick = 9;
   tel.state = flight::FirmwareState::flying;
+  tel.mode = flight::Mode::recovery;
+  tel.saturated = true;
   tel.estimate = ramp_state(3.0f);
   tel.wrench[0] = 5.8f;
+  tel.motor_thrust_N[3] = 1.25f;
   tel.signal_mask = 0b1010;
   tel.signals[0] = 1.0f;  // signal 1
   tel.signals[1] = 3.0f;  // signal 3
   const link::Telemetry tel2 = round_trip(tel);
+  // The bound holds, and is met by content without a zero byte (COBS's worst case: all 64
+  // signals, so the mask is all ones).
+  for (uint32_t n : {0u, 2u, 64u}) {
+    link::Telemetry full;
+    full.tick = 0x01010101u;
+    full.time_s = 1.1f;
+    full.state = flight::FirmwareState::flying;
+    full.mode = flight::Mode::flying;
+    full.saturated = true;
+    float* fields[] = {full.estimate.pos_I_m, full.reference.pos_I_m};
+    for (float* f : fields) std::fill(f, f + 12, 1.1f);
+    std::fill(std::begin(full.wrench), std::end(full.wrench), 1.1f);
+    std::fill(std::begin(full.motor_thrust_N), std::end(full.motor_thrust_N), 1.1f);
+    std::fill(std::begin(full.pulse_us), std::end(full.pulse_us), uint16_t(1111));
+    full.signal_mask = n == 64 ? ~uint64_t(0) : (uint64_t(1) << n) - 1;
+    std::fill(full.signals, full.signals + n, 1.1f);
+    uint8_t wire[link::max_wire];
+    const std::size_t size = link::encode(full, wire, sizeof wire);
+    CHECK(size > 0);
+    CHECK(size <= link::telemetry_max_wire(n));
+    if (n == 64) CHECK(size + 2 >= link::telemetry_max_wire(n));  // (the CRC may hold a zero)
+  }
   CHECK(tel2.signal_mask == 0b1010);
   CHECK(tel2.signals[1] == 3.0f);
   CHECK(same(tel2.estimate, tel.estimate));
+  CHECK(tel2.mode == flight::Mode::recovery);
+  CHECK(tel2.saturated);
+  CHECK(tel2.motor_thrust_N[3] == 1.25f);
 
   link::Text text;
   text.level = GNC_LOG_ERROR;
@@ -344,6 +372,9 @@ TEST_CASE("firmware link: a NaN, an infinity or a value beyond its limit rejects
   t.time_s = 1.0f;
   t.signal_mask = 0b100;
   t.signals[0] = nan;  // the only signal sent: number 2
+  CHECK(!decodes(t));
+  t.signals[0] = 0.0f;
+  t.motor_thrust_N[1] = inf;
   CHECK(!decodes(t));
   CHECK(!decodes(link::Ack{link::Type::motors, link::ack_status::accepted}));  // not a command
   CHECK(!decodes(link::Ack{link::Type::start, 7}));

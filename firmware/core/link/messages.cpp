@@ -327,9 +327,12 @@ std::size_t encode(const Telemetry& m, uint8_t* wire, std::size_t capacity) {
     w.u32(m.tick);
     w.f32(m.time_s);
     w.u8(uint8_t(m.state));
+    w.u8(uint8_t(m.mode));
+    w.u8(m.saturated ? 1 : 0);
     put(w, m.estimate);
     put(w, m.reference);
     w.f32s(m.wrench, 4);
+    w.f32s(m.motor_thrust_N, 4);
     for (uint16_t p : m.pulse_us) w.u16(p);
     w.u64(m.signal_mask);
     for (unsigned bit = 0, k = 0; bit < max_signals; ++bit)
@@ -340,19 +343,23 @@ bool decode(const Frame& f, Telemetry& m) {
   return decode_frame(f, Type::telemetry, [&](Reader& r) {
     m.tick = r.u32();
     m.time_s = r.f32();
-    const uint8_t state = r.u8();
+    const uint8_t state = r.u8(), mode = r.u8(), saturated = r.u8();
     get(r, m.estimate);
     get(r, m.reference);
     r.f32s(m.wrench, 4);
+    r.f32s(m.motor_thrust_N, 4);
     for (uint16_t& p : m.pulse_us) p = r.u16();
     m.signal_mask = r.u64();
     std::size_t signals = 0;
     for (unsigned bit = 0; bit < max_signals; ++bit)
       if (m.signal_mask >> bit & 1) m.signals[signals++] = r.f32();
     m.state = flight::FirmwareState(state);
-    return in_range(state, flight::firmware_state_count) && valid_time(m.time_s) &&
-           finite(m.estimate) && finite(m.reference) && finite(m.wrench, 4) &&
-           valid_pulses(m.pulse_us) && finite(m.signals, signals);
+    m.mode = flight::Mode(mode);
+    m.saturated = saturated == 1;
+    return in_range(state, flight::firmware_state_count) && in_range(mode, 4) && saturated <= 1 &&
+           valid_time(m.time_s) && finite(m.estimate) && finite(m.reference) && finite(m.wrench, 4) &&
+           within(m.motor_thrust_N, 4, limits::thrust_N) && valid_pulses(m.pulse_us) &&
+           finite(m.signals, signals);
   });
 }
 

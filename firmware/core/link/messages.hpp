@@ -28,7 +28,7 @@
 
 namespace gnc::link {
 
-inline constexpr uint8_t protocol_version = 1;
+inline constexpr uint8_t protocol_version = 2;  // 2: telemetry carries mode, saturation, motor commands
 inline constexpr std::size_t max_frame = 512;  // decoded: version + type + payload + CRC
 inline constexpr std::size_t max_payload = max_frame - 4;
 inline constexpr std::size_t max_wire = cobs_max_encoded(max_frame) + 1;  // + the delimiter
@@ -144,16 +144,31 @@ struct MotorFrame {
   float signals[max_signals]{};
 };
 
+// What a board sends of its flight every `every_ticks` ticks (configure_telemetry) when the host
+// does not fly it in lockstep: what the simulator logs of a tick as the estimate, reference,
+// command and flight_mode topics (host/log/topics.hpp), the ESC outputs and the selected debug
+// signals. The host records it as those topics (host/firmware/telemetry_log.hpp).
 struct Telemetry {
   uint32_t tick = 0;
   float time_s = 0;
   flight::FirmwareState state{};
+  flight::Mode mode{};
+  bool saturated = false;
   gnc_state estimate{}, reference{};
-  float wrench[4]{};  // commanded thrust and moments
+  float wrench[4]{};          // commanded thrust and moments
+  float motor_thrust_N[4]{};  // the motor commands after the mixer and saturation
   uint16_t pulse_us[4]{};
   uint64_t signal_mask = 0;       // which signals follow, in index order
   float signals[max_signals]{};   // signals[k]: the k-th set bit of the mask
 };
+
+// The most bytes a telemetry frame with `signals` debug signals takes on the wire: the payload
+// (tick, time, state, mode, saturated, estimate, reference, wrench, motor commands, ESC
+// outputs, mask, signals), version, type and CRC, COBS's worst case and the delimiter.
+constexpr std::size_t telemetry_max_wire(uint32_t signals) {
+  const std::size_t payload = 4 + 4 + 1 + 1 + 1 + 2 * sizeof(gnc_state) + 4 * 4 + 4 * 4 + 4 * 2 + 8 + 4 * signals;
+  return cobs_max_encoded(payload + 4) + 1;
+}
 
 struct Text {
   gnc_log_level level = GNC_LOG_INFO;
