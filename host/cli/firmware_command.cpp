@@ -9,6 +9,7 @@
 #include "common/text_file.hpp"
 #include "firmware/board_computer.hpp"
 #include "firmware/image_build.hpp"
+#include "run/flight_computer.hpp"
 #include "run/log_files.hpp"
 #include "run/simulation.hpp"
 #include "scenario/scenario.hpp"
@@ -26,7 +27,7 @@ Writes DIR/generated (registry.cpp, plugins.cmake), DIR/build-BOARD (the build t
 image) and, for Cortex-M4F boards, DIR/size-BOARD.txt: flash and RAM, checked against the
 nano33ble budget (256 KB flash, 64 KB RAM). Default DIR: out/<scenario>/firmware.)";
 
-constexpr const char* fly_footer = R"(Writes DIR/log.csv (the same columns as gnclab run), DIR/metrics.json (as gnclab run's,
+constexpr const char* fly_footer = R"(Writes DIR/log.ulg (the same topics as gnclab run), DIR/metrics.json (as gnclab run's,
 "flown_by" naming the board) and DIR/board.log; default DIR: out/<scenario>-sitl or
 out/<scenario>-pil. Builds the image into DIR/image first, unless --image names one built
 before (by `gnclab firmware build -o IMAGE_DIR`, here or on another machine): its baked
@@ -45,6 +46,7 @@ struct FirmwareArgs {
   std::optional<firmware::Board> board;
   std::optional<double> duration_s;
   std::optional<fs::path> image;
+  firmware::BoardOptions board_options;
 };
 
 // The folder name a scenario's outputs go under: the file's stem, and the variant's folder.
@@ -90,7 +92,7 @@ int fly(const FirmwareArgs& a, const OneRun& one) {
   write_text_file(out / "scenario.toml", sc.text);  // what gnclab report shows
   const firmware::BuiltImage image = a.image ? firmware::prebuilt_image(sc, board_kind, *a.image)
                                              : build_with_progress(sc, board_kind, out / "image");
-  const std::unique_ptr<firmware::BoardComputer> board = firmware::start_board(sc, image, out);
+  const std::unique_ptr<firmware::BoardComputer> board = firmware::start_board(sc, image, out, a.board_options);
   const run::RunLogFiles logs(sc, out, sc.output.log, one.variant);
   const run::RunResult result = run::simulate(sc, logs.logs(), *board);
   fmt::print("{} ({}): {} after {:.3f} s ({} flight ticks)\n", sc.name, a.action,
@@ -101,6 +103,18 @@ int fly(const FirmwareArgs& a, const OneRun& one) {
     const firmware::StepCost& cost = board->step_cost();
     fmt::print("instructions per flight step (QEMU -icount, {} flying ticks): mean {:.0f}, max {}\n",
                cost.ticks, cost.mean_instructions, cost.max_instructions);
+  }
+  if (const std::optional<firmware::TelemetryReport> t = board->finish_telemetry()) {
+    const double rate_hz = run::flight_config(sc).rate_hz;
+    const double bytes_per_s = double(t->frame_bytes) * rate_hz / t->every_ticks;
+    fmt::print("telemetry: every {} flight ticks ({:.1f} Hz), frames of at most {} B: {:.1f} KB/s{}; {} frames "
+               "received, {} missed: {}\n",
+               t->every_ticks, rate_hz / t->every_ticks, t->frame_bytes, bytes_per_s / 1000,
+               t->budget_bytes_per_s > 0
+                   ? fmt::format(" of the nano33ble UART's {:.1f} KB/s ({:.0f} %)", t->budget_bytes_per_s / 1000,
+                                 100 * bytes_per_s / t->budget_bytes_per_s)
+                   : "",
+               t->counts.frames, t->counts.missed, (out / "telemetry.ulg").string());
   }
   write_metrics_json(out / "metrics.json", sc, result, a.action);
   fmt::print("wrote {}\n", out.string());
@@ -159,6 +173,13 @@ Action add_firmware_command(CLI::App& gnclab) {
     fly->add_option("--image", a->image, "fly the image built before in IMAGE_DIR (gnclab firmware build -o "
                                          "IMAGE_DIR), or that executable, instead of building one")
         ->type_name("IMAGE_DIR");
+    fly->add_option("--telemetry", a->board_options.telemetry_every_ticks,
+                    "also record the board's telemetry, one frame every N flight ticks, as a host that does "
+                    "not fly it in lockstep receives it: DIR/telemetry.ulg")
+        ->type_name("N")
+        ->check(CLI::Range(1, 65535));
+    fly->add_flag("--telemetry-budget", a->board_options.telemetry_within_budget,
+                  "the same at the decimation the nano33ble's 115200-baud UART allows for the board's signals");
     fly->footer(fly_footer);
   }
   return [a, cmd, board] {

@@ -9,6 +9,7 @@
 
 #include "common/error.hpp"
 #include "core/link/messages.hpp"
+#include "firmware/link_budget.hpp"
 #include "firmware/process.hpp"
 
 namespace gnc::firmware {
@@ -58,7 +59,8 @@ struct Messages {
 
 class LinkComputer final : public BoardComputer {
  public:
-  LinkComputer(const scenario::Scenario& sc, const BuiltImage& image, const fs::path& logs)
+  LinkComputer(const scenario::Scenario& sc, const BuiltImage& image, const fs::path& logs,
+               const BoardOptions& options)
       : scenario_(sc),
         feedback_truth_(sc.simulation.feedback == scenario::Feedback::truth),
         calibration_s_(run::flight_config(sc).calibration_s) {
@@ -79,6 +81,7 @@ class LinkComputer final : public BoardComputer {
       process_ = std::make_unique<ChildProcess>(qemu_command(image.executable, semihosting), log);
     }
     boot(image);
+    if (options.telemetry_every_ticks || options.telemetry_within_budget) start_telemetry(options, logs);
     send(link::Start{});
   }
 
@@ -193,7 +196,10 @@ class LinkComputer final : public BoardComputer {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     for (;;) {
       while (at_ < got_) {
+        ++wire_bytes_;
         if (!reader_.push(buffer_[at_++])) continue;
+        frame_wire_bytes_ = wire_bytes_;  // its bytes since the last frame's delimiter
+        wire_bytes_ = 0;
         const link::Frame& f = reader_.frame();
         link::Text text;
         if (link::decode(f, text)) {
@@ -211,6 +217,10 @@ class LinkComputer final : public BoardComputer {
       }
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
           deadline - std::chrono::steady_clock::now());
+      if (left <= 0ms && reader_.other_version())
+        throw Error(fmt::format("the board speaks link protocol version {}, this gnclab {}: rebuild the image "
+                                "with this gnclab (gnclab firmware build)", reader_.other_version(),
+                                link::protocol_version));
       if (left <= 0ms)
         throw Error(fmt::format("the board sent no {} within {} s; see {}", waiting_for,
                                 timeout.count() / 1000, process_->log().string()));
@@ -233,7 +243,7 @@ class LinkComputer final : public BoardComputer {
   }
 
   void boot(const BuiltImage& image) {
-    link::Hello hello;
+    link::Hello& hello = hello_;
     try {
       while (!link::decode(next_frame(boot_timeout, "hello"), hello)) {
       }
@@ -268,9 +278,40 @@ class LinkComputer final : public BoardComputer {
     booted_ = true;
   }
 
+  std::optional<TelemetryReport> finish_telemetry() override {
+    if (!telemetry_log_) return std::nullopt;
+    telemetry_.counts = telemetry_log_->counts();
+    telemetry_log_->finish();
+    telemetry_log_.reset();
+    return telemetry_;
+  }
+
+  void start_telemetry(const BoardOptions& options, const fs::path& logs) {
+    const double rate_hz = run::flight_config(scenario_).rate_hz;
+    const uint32_t signals = uint32_t(signals_.names.size());
+    telemetry_.frame_bytes = link::telemetry_max_wire(signals);
+    telemetry_.every_ticks = options.telemetry_every_ticks;
+    if (options.telemetry_within_budget) {
+      const TelemetryBudget budget = telemetry_budget(nano33ble_baud, rate_hz, signals);
+      telemetry_.every_ticks = budget.every_ticks;
+      telemetry_.budget_bytes_per_s = budget.link_bytes_per_s;
+    }
+    telemetry_log_ = std::make_unique<TelemetryLog>(logs / "telemetry.ulg", hello_, rate_hz, telemetry_.every_ticks,
+                                                    signals_.names, signals_.units);
+    const uint64_t mask = signals >= 64 ? ~uint64_t(0) : (uint64_t(1) << signals) - 1;
+    send(link::ConfigureTelemetry{uint16_t(std::min<uint32_t>(telemetry_.every_ticks, UINT16_MAX)), mask});
+  }
+
   const link::MotorFrame& wait_for_motors(uint32_t tick) {
     for (;;) {
       const link::Frame& f = next_frame(tick_timeout, "motor frame");
+      if (f.type == link::Type::telemetry && telemetry_log_) {
+        if (!link::decode(f, telemetry_frame_))
+          throw Error(fmt::format("the board's telemetry before tick {} was rejected: a NaN, an infinity or a "
+                                  "value beyond the link's limits; the run was stopped", tick));
+        telemetry_log_->record(telemetry_frame_, frame_wire_bytes_);
+        continue;
+      }
       if (f.type != link::Type::motors) continue;
       if (!link::decode(f, motors_))
         throw Error(fmt::format("the board's motor frame for tick {} was rejected: a NaN, an "
@@ -297,13 +338,18 @@ class LinkComputer final : public BoardComputer {
   uint8_t buffer_[4096];
   std::size_t at_ = 0, got_ = 0;
   link::MotorFrame motors_;
+  link::Hello hello_;
+  std::size_t wire_bytes_ = 0, frame_wire_bytes_ = 0;
+  std::unique_ptr<TelemetryLog> telemetry_log_;
+  link::Telemetry telemetry_frame_;
+  TelemetryReport telemetry_;
 };
 
 }  // namespace
 
-std::unique_ptr<BoardComputer> start_board(const scenario::Scenario& scenario,
-                                           const BuiltImage& image, const fs::path& log_folder) {
-  return std::make_unique<LinkComputer>(scenario, image, log_folder);
+std::unique_ptr<BoardComputer> start_board(const scenario::Scenario& scenario, const BuiltImage& image,
+                                           const fs::path& log_folder, const BoardOptions& options) {
+  return std::make_unique<LinkComputer>(scenario, image, log_folder, options);
 }
 
 }  // namespace gnc::firmware

@@ -1,5 +1,5 @@
 # ULog: the writer, the reader and the flight log's topic definitions (one source for both).
-add_library(gnclab_ulog STATIC ulog_writer.cpp ulog_reader.cpp topics.cpp)
+add_library(gnclab_ulog STATIC ulog_writer.cpp ulog_reader.cpp topics.cpp debug_topics.cpp)
 target_include_directories(gnclab_ulog PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(gnclab_ulog PUBLIC gnclab_common fmt::fmt)
 

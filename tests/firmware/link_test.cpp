@@ -305,6 +305,10 @@ TEST_CASE("firmware link: a frame of another protocol version is rejected") {
   const Received r = receive(wire);
   CHECK(r.types.empty());
   CHECK(r.rejected == 1);
+  // ... and its version is kept, so the host can say the image needs rebuilding.
+  link::FrameReader reader;
+  for (uint8_t b : wire) reader.push(b);
+  CHECK(reader.other_version() == link::protocol_version + 1);
 }
 
 TEST_CASE("firmware link: a NaN, an infinity or a value beyond its limit rejects the whole frame") {

@@ -411,9 +411,13 @@ bool FrameReader::push(uint8_t byte) {
   overflow_ = false;
   if (used == 0) return false;  // an empty frame: a delimiter sent to resynchronise the line
   const std::size_t size = overflow ? 0 : cobs_decode(encoded_, used, decoded_, sizeof decoded_);
-  if (size < 4 || decoded_[0] != protocol_version ||
-      crc16(decoded_, size - 2) != uint16_t(decoded_[size - 2] | decoded_[size - 1] << 8)) {
+  if (size < 4 || crc16(decoded_, size - 2) != uint16_t(decoded_[size - 2] | decoded_[size - 1] << 8)) {
     ++rejected_;
+    return false;
+  }
+  if (decoded_[0] != protocol_version) {  // intact, but of another protocol version
+    ++rejected_;
+    other_version_ = decoded_[0];
     return false;
   }
   frame_ = {Type(decoded_[1]), decoded_ + 2, size - 4};

@@ -225,6 +225,8 @@ class FrameReader {
   const Frame& frame() const { return frame_; }
   // Frames dropped so far: not COBS, too long, wrong version or CRC.
   uint32_t rejected() const { return rejected_; }
+  // The version of the last intact frame of another protocol version (0: none seen).
+  uint8_t other_version() const { return other_version_; }
 
  private:
   uint8_t encoded_[max_wire];
@@ -233,6 +235,7 @@ class FrameReader {
   uint8_t decoded_[max_frame];
   Frame frame_{};
   uint32_t rejected_ = 0;
+  uint8_t other_version_ = 0;
 };
 
 }  // namespace gnc::link
