@@ -60,9 +60,13 @@ fs::path bench_log_file(Log log) {
 }
 
 // One timed run. The log's file is opened before the clock starts, and written, closed (and for
-// ULog renamed from its partial name) within the timed run, as gnclab run does.
+// ULog renamed from its partial name) within the timed run, as gnclab run does. The previous
+// run's log is removed first, as gnclab run clears its folder: renaming over an existing file
+// costs ext4 the old file's release and an early flush of the new one (3 to 4 ms here, a
+// tenth of Sim 3's flight), which gnclab run never pays.
 RunFigures time_one(const gnc::scenario::Scenario& sc, Log log) {
   const fs::path log_file = bench_log_file(log);
+  fs::remove(log_file);
   std::optional<gnc::run::CsvLog> csv;
   std::optional<gnc::run::UlogRecorder> ulog;
   if (log == Log::csv) csv.emplace(log_file);
