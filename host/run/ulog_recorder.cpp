@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cstring>
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "common/content_hash.hpp"
-#include "common/text_file.hpp"
 #include "common/version.hpp"
 #include "sim/random.hpp"
 
@@ -48,14 +51,35 @@ void units(ulog::Writer& w) {
     if (!f.unit.empty()) w.info(fmt::format("unit/{}/{}", T::name, f.name), f.unit);
 }
 
+// content_hash of a library file's bytes, read through a mapping of the file: no copy, and
+// its pages are in the page cache already (the library is loaded). Reading it into a string
+// cost Sim 3's run a millisecond (its LQR library is 0.6 MB). nullopt when it cannot be read.
+std::optional<uint64_t> library_hash(const std::filesystem::path& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  struct stat status {};
+  std::optional<uint64_t> hash;
+  if (::fstat(fd, &status) == 0 && status.st_size == 0) hash = content_hash({});
+  else if (status.st_size > 0) {
+    const std::size_t size = std::size_t(status.st_size);
+    void* bytes = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (bytes != MAP_FAILED) {
+      hash = content_hash(std::string_view(static_cast<const char*>(bytes), size));
+      ::munmap(bytes, size);
+    }
+  }
+  ::close(fd);
+  return hash;
+}
+
 void plugin_info(ulog::Writer& w, const scenario::PluginChoice& c) {
   const std::string slot = ulog_name(c.slot);
   const gnc_plugin_descriptor& d = *c.plugin->descriptor;
   w.info(fmt::format("plugin/{}/id", slot), std::string_view(d.id));
   w.info(fmt::format("plugin/{}/version", slot), std::string_view(d.version));
   w.info(fmt::format("plugin/{}/library", slot), c.plugin->file.string());
-  if (const std::optional<std::string> library = read_text_file(c.plugin->file))
-    w.info(fmt::format("plugin/{}/hash", slot), fmt::format("{:016x}", content_hash(*library)));
+  if (const std::optional<uint64_t> hash = library_hash(c.plugin->file))
+    w.info(fmt::format("plugin/{}/hash", slot), fmt::format("{:016x}", *hash));
   for (uint32_t i = 0; i < d.param_count && i < c.params.size(); ++i) {
     const gnc_param_spec& spec = d.params[i];
     const scenario::ParamValue& v = c.params[i];
