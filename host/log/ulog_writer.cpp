@@ -1,29 +1,43 @@
 #include "log/ulog_writer.hpp"
 
 #include <cerrno>
+#include <csignal>
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <pthread.h>
 #include <unistd.h>
 
 #include "common/error.hpp"
-#include "common/write_fully.hpp"
 
 namespace gnc::ulog {
 
 namespace {
 
-// A message's payload is at most 65535 bytes (its uint16 size): the buffer holds two.
-constexpr std::size_t buffer_bytes = 1 << 17;
 constexpr char magic[8] = {'U', 'L', 'o', 'g', 0x01, 0x12, 0x35, 0x01};  // magic, version 1
+
+// All of `size` bytes at `offset`, through partial writes and EINTR: async-signal-safe.
+bool pwrite_fully(int fd, const char* data, std::size_t size, uint64_t offset) {
+  while (size > 0) {
+    const ssize_t n = ::pwrite(fd, data, size, off_t(offset));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    data += n;
+    size -= std::size_t(n);
+    offset += uint64_t(n);
+  }
+  return true;
+}
 
 }  // namespace
 
-Writer::Writer(const std::filesystem::path& file)
-    : file_(file), partial_(file.string() + ".partial"), buffer_(buffer_bytes) {
+Writer::Writer(const std::filesystem::path& file) : file_(file), partial_(file.string() + ".partial") {
   fd_ = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd_ < 0)
     throw Error(fmt::format("cannot write the log '{}': {}; check the output folder",
                             partial_.string(), std::strerror(errno)));
+  // Zeroed here, before the run: the flight does not fault the blocks' pages in.
+  for (Block& b : blocks_) b.bytes = std::make_unique<char[]>(block_bytes);
+  current_bytes_ = blocks_[0].bytes.get();
   char* header = reserve(16);
   std::memcpy(header, magic, 8);
   std::memset(header + 8, 0, 8);  // the header's time: none (the file is deterministic)
@@ -33,15 +47,21 @@ Writer::Writer(const std::filesystem::path& file)
   put_header(flags, 40, 'B');
   std::memset(flags + 3, 0, 40);
   commit(3 + 40);
+  // The writer thread starts with the saved signals blocked (it inherits this thread's mask),
+  // so that they reach the thread that fills the blocks.
+  sigset_t all, previous;
+  sigfillset(&all);
+  pthread_sigmask(SIG_BLOCK, &all, &previous);
+  thread_ = std::thread([this] { write_blocks(); });
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   save_on_fatal_signal(this);
 }
 
 Writer::~Writer() {
   stop_saving_on_signal(this);
-  if (fd_ >= 0) {
-    if (used_) write_fully(fd_, buffer_.data(), used_);
-    ::close(fd_);
-  }
+  if (fd_ < 0) return;
+  drain();
+  ::close(fd_);
 }
 
 void Writer::definition_only(const char* what) const {
@@ -117,27 +137,85 @@ void Writer::logged(Level level, uint64_t timestamp_us, std::string_view text) {
 }
 
 void Writer::write_pending_on_signal() const {
-  if (writing_ || fd_ < 0) return;  // interrupted mid-write: what is written stays
-  write_fully(fd_, buffer_.data(), used_);
+  if (fd_ < 0) return;
+  // Oldest first, the current block last: a handler cut short leaves a prefix of the log.
+  const std::size_t current = current_.load(std::memory_order_acquire);
+  for (std::size_t i = 1; i < block_count; ++i) {
+    const Block& b = blocks_[(current + i) % block_count];
+    if (b.queued.load(std::memory_order_acquire)) pwrite_fully(fd_, b.bytes.get(), b.size, b.offset);
+  }
+  const Block& b = blocks_[current];
+  if (b.queued.load(std::memory_order_acquire)) pwrite_fully(fd_, b.bytes.get(), b.size, b.offset);
+  else pwrite_fully(fd_, b.bytes.get(), used_.load(std::memory_order_acquire), current_offset_.load());
 }
 
-void Writer::flush() {
-  // Until used_ is back at 0 the handler must not write these messages a second time.
-  writing_ = true;
-  if (!write_fully(fd_, buffer_.data(), used_))
-    throw Error(fmt::format("writing the log '{}' failed: {}", partial_.string(), std::strerror(errno)));
-  written_ += used_;
-  used_ = 0;
-  writing_ = false;
+void Writer::throw_if_write_failed() const {
+  if (const int error = write_error_.load())
+    throw Error(fmt::format("writing the log '{}' failed: {}", partial_.string(), std::strerror(error)));
+}
+
+void Writer::hand_over() {
+  throw_if_write_failed();
+  pass_on();
+}
+
+void Writer::pass_on() {
+  const std::size_t current = current_.load(std::memory_order_relaxed);
+  const std::size_t next = (current + 1) % block_count;
+  Block& b = blocks_[current];
+  b.size = used_.load(std::memory_order_relaxed);
+  b.queued.store(true, std::memory_order_release);
+  {
+    std::unique_lock lock(mutex_);
+    ++queue_size_;
+    queue_changed_.notify_all();
+    // Bounded memory: the next block is free once the file has it.
+    queue_changed_.wait(lock, [&] { return !blocks_[next].queued.load(std::memory_order_acquire); });
+  }
+  const uint64_t next_offset = b.offset + b.size;
+  blocks_[next].offset = next_offset;
+  used_.store(0, std::memory_order_release);
+  current_offset_.store(next_offset, std::memory_order_release);
+  current_.store(next, std::memory_order_release);
+  current_bytes_ = blocks_[next].bytes.get();
+}
+
+void Writer::write_blocks() {
+  std::unique_lock lock(mutex_);
+  while (true) {
+    queue_changed_.wait(lock, [&] { return queue_size_ > 0 || stopping_; });
+    if (queue_size_ == 0) return;  // stopping, and all written
+    Block& b = blocks_[queue_first_];
+    lock.unlock();
+    if (!write_error_.load() && !pwrite_fully(fd_, b.bytes.get(), b.size, b.offset)) write_error_ = errno;
+    lock.lock();
+    b.queued.store(false, std::memory_order_release);
+    queue_first_ = (queue_first_ + 1) % block_count;
+    --queue_size_;
+    queue_changed_.notify_all();
+  }
+}
+
+void Writer::drain() {
+  if (!thread_.joinable()) return;
+  if (used_.load(std::memory_order_relaxed) > 0) pass_on();
+  {
+    const std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  queue_changed_.notify_all();
+  thread_.join();
 }
 
 void Writer::finish() {
   stop_saving_on_signal(this);
-  flush();
+  drain();
   const int fd = fd_;
   fd_ = -1;
-  if (::close(fd) != 0)
-    throw Error(fmt::format("writing the log '{}' failed: {}", partial_.string(), std::strerror(errno)));
+  const int close_error = ::close(fd) != 0 ? errno : 0;
+  throw_if_write_failed();
+  if (close_error)
+    throw Error(fmt::format("writing the log '{}' failed: {}", partial_.string(), std::strerror(close_error)));
   std::error_code ec;
   std::filesystem::rename(partial_, file_, ec);
   if (ec)

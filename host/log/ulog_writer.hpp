@@ -1,26 +1,39 @@
 // A ULog writer (PX4's "ULog File Format", version 1, little endian): the header, the flag
 // bits, then definitions (formats, info, parameters), then data (subscriptions, data and
-// logged-text messages). It streams: every message is copied into a fixed buffer that goes to
-// the file when full, so memory stays bounded however long the run.
+// logged-text messages). It streams: every message is copied into one of a few fixed blocks;
+// a full block goes to a writer thread, which writes it to the file while the caller fills the
+// next, so memory stays bounded however long the run and the caller never waits for the kernel
+// (copying a run's megabytes into the page cache, with its occasional stalls of milliseconds,
+// cost Sim 3 a sixth of its flight time when the caller did it). The caller waits only when
+// every block is full and the file has not taken the oldest yet.
 //
 // The file is written as `<file>.partial` and renamed to `<file>` by finish(): a reader never
 // takes a half-written log for a complete one, and a run stopped before finish() leaves the
 // partial file, whose complete messages ULog readers open (the spec's truncated-tail rule).
 // A process ended by a signal (a plugin's crash, compare's timeout, Ctrl-C) first writes the
 // complete messages buffered so far (common/fatal_signal.hpp): the partial file ends on a
-// whole message.
+// whole message. Every block has its place in the file, so the handler writes each one not
+// yet known to be written at its place (pwrite), the writer thread's block too: the same bytes
+// at the same offset twice change nothing. The writer thread blocks the signals, so the handler
+// runs in the caller's thread.
+//
+// Threading: one caller thread uses a Writer; the writer thread is its own.
 // Nothing in the file comes from the wall clock: the header's timestamp is 0, so the same
 // messages give the same bytes.
 #pragma once
 
+#include <array>
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <string_view>
-#include <vector>
+#include <thread>
 
 #include "common/fatal_signal.hpp"
 
@@ -71,34 +84,58 @@ class Writer final : public SavedOnSignal {
   void finish();
   const std::filesystem::path& file() const { return file_; }
   // Bytes written so far, buffered ones included.
-  uint64_t size() const { return written_ + used_; }
+  uint64_t size() const { return current_offset_ + used_; }
 
   void write_pending_on_signal() const override;
 
  private:
+  // A message's payload is at most 65535 bytes (its uint16 size): a block holds several.
+  static constexpr std::size_t block_bytes = 1 << 18;
+  static constexpr std::size_t block_count = 8;  // 2 MB: rides through a stall of ~5 ms of Sim 3
+  struct Block {
+    std::unique_ptr<char[]> bytes;
+    uint64_t offset = 0;              // its place in the file
+    std::size_t size = 0;             // bytes, once handed to the writer thread
+    std::atomic<bool> queued = false;  // handed over and not yet written
+  };
+
   static void put_header(char* out, uint16_t size, char type) {
     std::memcpy(out, &size, 2);
     out[2] = type;
   }
-  // Room for a message of `bytes` at the buffer's end; commit(bytes) once it is complete.
+  // Room for a message of `bytes` at the current block's end; commit(bytes) once it is complete.
   char* reserve(std::size_t bytes) {
-    if (used_ + bytes > buffer_.size()) flush();
-    return buffer_.data() + used_;
+    if (used_ + bytes > block_bytes) hand_over();
+    return current_bytes_ + used_;
   }
   // The message is complete: from now on the signal handler may write it. (A release store: a
   // plain move on x86, and the compiler keeps the message's copy before it.)
   void commit(std::size_t bytes) { used_.store(used_.load(std::memory_order_relaxed) + bytes, std::memory_order_release); }
   void message(char type, std::string_view a, std::string_view b = {}, std::string_view c = {});
   void definition_only(const char* what) const;
-  void flush();
+  void hand_over();    // pass_on(), after throwing the writer thread's error if it had one
+  void pass_on();      // the current block to the writer thread; the next becomes current
+  void drain();        // hands over the current block, waits until all are written, ends the thread
+  void write_blocks();  // [writer thread]
+  void throw_if_write_failed() const;
 
   std::filesystem::path file_, partial_;
   int fd_ = -1;
-  std::vector<char> buffer_;
-  std::atomic<std::size_t> used_ = 0;     // bytes of complete messages in buffer_
-  std::atomic<bool> writing_ = false;  // a write is under way: the handler leaves it alone
-  uint64_t written_ = 0;
+  std::array<Block, block_count> blocks_;
+  // The block being filled. Changed by hand_over() alone, in an order the handler can follow:
+  // used_ to 0, then current_offset_, then current_ (its block's offset is set before).
+  std::atomic<std::size_t> current_ = 0;
+  char* current_bytes_ = nullptr;
+  std::atomic<uint64_t> current_offset_ = 0;
+  std::atomic<std::size_t> used_ = 0;  // bytes of complete messages in the current block
   uint16_t subscriptions_ = 0;
+
+  std::mutex mutex_;  // guards the queue's count and stopping_; the blocks' bytes need no lock
+  std::condition_variable queue_changed_;
+  std::size_t queue_first_ = 0, queue_size_ = 0;  // the queued blocks, in the file's order
+  bool stopping_ = false;
+  std::atomic<int> write_error_ = 0;  // the writer thread's errno, 0 while all is well
+  std::thread thread_;
 };
 
 }  // namespace gnc::ulog
