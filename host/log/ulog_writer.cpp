@@ -4,7 +4,9 @@
 #include <csignal>
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <new>
 #include <pthread.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include "common/error.hpp"
@@ -28,16 +30,32 @@ bool pwrite_fully(int fd, const char* data, std::size_t size, uint64_t offset) {
   return true;
 }
 
+constexpr std::size_t huge_page_bytes = 2 << 20;
+
 }  // namespace
+
+Writer::Memory::Memory(std::size_t bytes) {
+  // Mapped with a huge page's room to spare, so that a huge page's boundary lies inside.
+  mapping_bytes_ = bytes + huge_page_bytes;
+  void* mapping = ::mmap(nullptr, mapping_bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (mapping == MAP_FAILED) throw std::bad_alloc();
+  mapping_ = static_cast<char*>(mapping);
+  const auto at = reinterpret_cast<std::uintptr_t>(mapping_);
+  data_ = mapping_ + ((huge_page_bytes - at % huge_page_bytes) % huge_page_bytes);
+  ::madvise(data_, bytes, MADV_HUGEPAGE);  // a hint: without it, 4 KB pages
+  // Faulted in now, not in the flight.
+  for (std::size_t at_byte = 0; at_byte < bytes; at_byte += 4096) data_[at_byte] = 0;
+}
+
+Writer::Memory::~Memory() { ::munmap(mapping_, mapping_bytes_); }
 
 Writer::Writer(const std::filesystem::path& file) : file_(file), partial_(file.string() + ".partial") {
   fd_ = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd_ < 0)
     throw Error(fmt::format("cannot write the log '{}': {}; check the output folder",
                             partial_.string(), std::strerror(errno)));
-  // Zeroed here, before the run: the flight does not fault the blocks' pages in.
-  for (Block& b : blocks_) b.bytes = std::make_unique<char[]>(block_bytes);
-  current_bytes_ = blocks_[0].bytes.get();
+  for (std::size_t k = 0; k < block_count; ++k) blocks_[k].bytes = memory_.data() + k * block_bytes;
+  current_bytes_ = blocks_[0].bytes;
   char* header = reserve(16);
   std::memcpy(header, magic, 8);
   std::memset(header + 8, 0, 8);  // the header's time: none (the file is deterministic)
@@ -142,11 +160,11 @@ void Writer::write_pending_on_signal() const {
   const std::size_t current = current_.load(std::memory_order_acquire);
   for (std::size_t i = 1; i < block_count; ++i) {
     const Block& b = blocks_[(current + i) % block_count];
-    if (b.queued.load(std::memory_order_acquire)) pwrite_fully(fd_, b.bytes.get(), b.size, b.offset);
+    if (b.queued.load(std::memory_order_acquire)) pwrite_fully(fd_, b.bytes, b.size, b.offset);
   }
   const Block& b = blocks_[current];
-  if (b.queued.load(std::memory_order_acquire)) pwrite_fully(fd_, b.bytes.get(), b.size, b.offset);
-  else pwrite_fully(fd_, b.bytes.get(), used_.load(std::memory_order_acquire), current_offset_.load());
+  if (b.queued.load(std::memory_order_acquire)) pwrite_fully(fd_, b.bytes, b.size, b.offset);
+  else pwrite_fully(fd_, b.bytes, used_.load(std::memory_order_acquire), current_offset_.load());
 }
 
 void Writer::throw_if_write_failed() const {
@@ -177,7 +195,7 @@ void Writer::pass_on() {
   used_.store(0, std::memory_order_release);
   current_offset_.store(next_offset, std::memory_order_release);
   current_.store(next, std::memory_order_release);
-  current_bytes_ = blocks_[next].bytes.get();
+  current_bytes_ = blocks_[next].bytes;
 }
 
 void Writer::write_blocks() {
@@ -187,7 +205,7 @@ void Writer::write_blocks() {
     if (queue_size_ == 0) return;  // stopping, and all written
     Block& b = blocks_[queue_first_];
     lock.unlock();
-    if (!write_error_.load() && !pwrite_fully(fd_, b.bytes.get(), b.size, b.offset)) write_error_ = errno;
+    if (!write_error_.load() && !pwrite_fully(fd_, b.bytes, b.size, b.offset)) write_error_ = errno;
     lock.lock();
     b.queued.store(false, std::memory_order_release);
     queue_first_ = (queue_first_ + 1) % block_count;

@@ -28,7 +28,6 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <memory>
 #include <mutex>
 #include <span>
 #include <string>
@@ -89,11 +88,27 @@ class Writer final : public SavedOnSignal {
   void write_pending_on_signal() const override;
 
  private:
-  // A message's payload is at most 65535 bytes (its uint16 size): a block holds several.
-  static constexpr std::size_t block_bytes = 1 << 18;
-  static constexpr std::size_t block_count = 8;  // 2 MB: rides through a stall of ~5 ms of Sim 3
+  // A message's payload is at most 65535 bytes (its uint16 size): a block holds several. The
+  // blocks' 2 MB (one huge page) ride through a stall of the file of ~5 ms of Sim 3's flight.
+  static constexpr std::size_t block_bytes = 1 << 19;
+  static constexpr std::size_t block_count = 4;
+  // The blocks' memory: one huge page where the kernel gives one, faulted in at once (0.05 ms
+  // here, against 0.9 ms for 512 pages of 4 KB).
+  class Memory {
+   public:
+    explicit Memory(std::size_t bytes);  // throws std::bad_alloc
+    ~Memory();
+    Memory(const Memory&) = delete;
+    Memory& operator=(const Memory&) = delete;
+    char* data() const { return data_; }
+
+   private:
+    char* mapping_;
+    std::size_t mapping_bytes_;
+    char* data_;
+  };
   struct Block {
-    std::unique_ptr<char[]> bytes;
+    char* bytes = nullptr;
     uint64_t offset = 0;              // its place in the file
     std::size_t size = 0;             // bytes, once handed to the writer thread
     std::atomic<bool> queued = false;  // handed over and not yet written
@@ -120,6 +135,7 @@ class Writer final : public SavedOnSignal {
   void throw_if_write_failed() const;
 
   std::filesystem::path file_, partial_;
+  Memory memory_{block_bytes * block_count};
   int fd_ = -1;
   std::array<Block, block_count> blocks_;
   // The block being filled. Changed by hand_over() alone, in an order the handler can follow:
