@@ -45,7 +45,13 @@ constexpr std::size_t format_size(std::span<const FieldSpec> fields) {
 // "name:type field;type field;...;" (padding fields as "uint8_t[N] _paddingK").
 std::string format_string(std::string_view topic, std::span<const FieldSpec> fields);
 
-inline uint64_t timestamp_us(double t_s) { return uint64_t(std::llround(t_s * 1e6)); }
+// llround(t_s * 1e6) for t_s >= 0, without libm's call (75 instructions a record): the
+// fraction x - trunc(x) of a non-negative double is exact, and a half rounds up, as llround's.
+inline uint64_t timestamp_us(double t_s) {
+  const double us = t_s * 1e6;
+  const double whole = std::trunc(us);
+  return uint64_t(whole) + uint64_t(us - whole >= 0.5);
+}
 
 template <class Record> struct TopicOf;  // name and fields of each record type below
 

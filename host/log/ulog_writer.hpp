@@ -72,9 +72,15 @@ class Writer final : public SavedOnSignal {
     std::memcpy(out + 5, payload, size);
     commit(3 + 2 + size);
   }
+  // The same for a packed record struct: its size known here, the copy is a few moves.
   template <class Record>
   void data(uint16_t msg_id, const Record& record) {
-    data(msg_id, &record, sizeof record);
+    static_assert(sizeof record <= 0xffff - 2, "a ULog message's payload is at most 65535 bytes");
+    char* out = reserve(3 + 2 + sizeof record);
+    put_header(out, uint16_t(2 + sizeof record), 'D');
+    std::memcpy(out + 3, &msg_id, 2);
+    std::memcpy(out + 5, &record, sizeof record);
+    commit(3 + 2 + sizeof record);
   }
   void logged(Level level, uint64_t timestamp_us, std::string_view text);
 
@@ -120,7 +126,7 @@ class Writer final : public SavedOnSignal {
   }
   // Room for a message of `bytes` at the current block's end; commit(bytes) once it is complete.
   char* reserve(std::size_t bytes) {
-    if (used_ + bytes > block_bytes) hand_over();
+    if (used_.load(std::memory_order_relaxed) + bytes > block_bytes) [[unlikely]] hand_over();
     return current_bytes_ + used_;
   }
   // The message is complete: from now on the signal handler may write it. (A release store: a
@@ -128,7 +134,7 @@ class Writer final : public SavedOnSignal {
   void commit(std::size_t bytes) { used_.store(used_.load(std::memory_order_relaxed) + bytes, std::memory_order_release); }
   void message(char type, std::string_view a, std::string_view b = {}, std::string_view c = {});
   void definition_only(const char* what) const;
-  void hand_over();    // pass_on(), after throwing the writer thread's error if it had one
+  [[gnu::noinline]] void hand_over();  // pass_on(), after throwing the writer thread's error if any
   void pass_on();      // the current block to the writer thread; the next becomes current
   void drain();        // hands over the current block, waits until all are written, ends the thread
   void write_blocks();  // [writer thread]

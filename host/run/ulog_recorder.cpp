@@ -199,7 +199,8 @@ void UlogRecorder::begin(const scenario::Scenario& sc, const FlightComputer& com
 void UlogRecorder::signals(double t_s, const SignalTable& table) {
   const uint64_t timestamp = ulog::timestamp_us(t_s);
   for (DebugTopic& d : debug_) {
-    if (d.records++ % decimation_ != 0) continue;
+    if (--d.until_next != 0) continue;
+    d.until_next = decimation_;
     char* out = debug_record_.data();
     std::memcpy(out, &timestamp, 8);
     std::memcpy(out + 8, &t_s, 8);

@@ -39,7 +39,9 @@ class UlogRecorder {
   template <class Record>
   void write(const Record& record) {
     Channel<Record>& c = std::get<Channel<Record>>(channels_);
-    if (c.count++ % c.decimation == 0) writer_.data(c.id, record);
+    if (--c.until_next != 0) return;
+    c.until_next = c.decimation;
+    writer_.data(c.id, record);
   }
   // The plugins' debug signals now, one record per plugin instance that declared any.
   void signals(double t_s, const SignalTable& table);
@@ -51,16 +53,18 @@ class UlogRecorder {
   uint64_t size() const { return writer_.size(); }
 
  private:
+  // Decimation counts down (a division per record cost more than the record's copy): the first
+  // record is written, then every decimation-th.
   template <class Record>
   struct Channel {
     uint16_t id = 0;
-    uint64_t count = 0;
+    uint64_t until_next = 1;  // records until the next one written, this one included
     uint64_t decimation = 1;
   };
   struct DebugTopic {
     uint16_t id;
     std::size_t first, count;  // signals in the SignalTable
-    uint64_t records = 0;
+    uint64_t until_next = 1;
   };
   template <class Record>
   void define(uint64_t decimation);
