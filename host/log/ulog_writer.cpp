@@ -199,6 +199,12 @@ void Writer::pass_on() {
 }
 
 void Writer::write_blocks() {
+  // A batch thread does not preempt the one that woke it: woken by each hand-over, it waits
+  // for a free processor or the flight's time slice to end (Sim 3's flight was preempted twice
+  // per block, 21 times a run, on a loaded machine; 6 times so). A write can wait: the blocks
+  // hold ~8 ms of the flight's records.
+  const sched_param batch{};
+  pthread_setschedparam(pthread_self(), SCHED_BATCH, &batch);  // may fail: then as before
   std::unique_lock lock(mutex_);
   while (true) {
     queue_changed_.wait(lock, [&] { return queue_size_ > 0 || stopping_; });
