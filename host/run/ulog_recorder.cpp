@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <optional>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -72,13 +73,18 @@ std::optional<uint64_t> library_hash(const std::filesystem::path& file) {
   return hash;
 }
 
-void plugin_info(ulog::Writer& w, const scenario::PluginChoice& c) {
+// Each library's hash, computed once per log (Sim 3's three estimators share one library).
+using LibraryHashes = std::vector<std::pair<std::filesystem::path, std::optional<uint64_t>>>;
+
+void plugin_info(ulog::Writer& w, const scenario::PluginChoice& c, LibraryHashes& hashes) {
   const std::string slot = ulog_name(c.slot);
   const gnc_plugin_descriptor& d = *c.plugin->descriptor;
   w.info(fmt::format("plugin/{}/id", slot), std::string_view(d.id));
   w.info(fmt::format("plugin/{}/version", slot), std::string_view(d.version));
   w.info(fmt::format("plugin/{}/library", slot), c.plugin->file.string());
-  if (const std::optional<uint64_t> hash = library_hash(c.plugin->file))
+  auto known = std::find_if(hashes.begin(), hashes.end(), [&](const auto& h) { return h.first == c.plugin->file; });
+  if (known == hashes.end()) known = hashes.insert(hashes.end(), {c.plugin->file, library_hash(c.plugin->file)});
+  if (const std::optional<uint64_t> hash = known->second)
     w.info(fmt::format("plugin/{}/hash", slot), fmt::format("{:016x}", *hash));
   for (uint32_t i = 0; i < d.param_count && i < c.params.size(); ++i) {
     const gnc_param_spec& spec = d.params[i];
@@ -173,10 +179,11 @@ void UlogRecorder::begin(const scenario::Scenario& sc, const FlightComputer& com
   units<OpticalFlowRecord>(writer_);
   units<WindRecord>(writer_);
   if (sc.output.log_truth_every_step) units<StepTruthRecord>(writer_);
-  plugin_info(writer_, sc.guidance);
-  for (const scenario::PluginChoice& n : sc.navigation) plugin_info(writer_, n);
-  plugin_info(writer_, sc.controller);
-  if (sc.recovery_controller) plugin_info(writer_, *sc.recovery_controller);
+  LibraryHashes hashes;
+  plugin_info(writer_, sc.guidance, hashes);
+  for (const scenario::PluginChoice& n : sc.navigation) plugin_info(writer_, n, hashes);
+  plugin_info(writer_, sc.controller, hashes);
+  if (sc.recovery_controller) plugin_info(writer_, *sc.recovery_controller, hashes);
 
   subscribe<TruthRecord>();
   subscribe<EstimateRecord>();
