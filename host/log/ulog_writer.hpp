@@ -3,9 +3,9 @@
 // logged-text messages). It streams: every message is copied into one of a few fixed blocks;
 // a full block goes to a writer thread, which writes it to the file while the caller fills the
 // next, so memory stays bounded however long the run and the caller never waits for the kernel
-// (copying a run's megabytes into the page cache, with its occasional stalls of milliseconds,
-// cost Sim 3 a sixth of its flight time when the caller did it). The caller waits only when
-// every block is full and the file has not taken the oldest yet.
+// (copying Sim 3's 4.9 MB into the page cache takes ~1 ms of its ~20 ms flight, and now and
+// then one write stalls for 4 ms). The caller waits only when every block is full and the file
+// has not taken the oldest yet.
 //
 // The file is written as `<file>.partial` and renamed to `<file>` by finish(): a reader never
 // takes a half-written log for a complete one, and a run stopped before finish() leaves the
@@ -144,7 +144,7 @@ class Writer final : public SavedOnSignal {
   Memory memory_{block_bytes * block_count};
   int fd_ = -1;
   std::array<Block, block_count> blocks_;
-  // The block being filled. Changed by hand_over() alone, in an order the handler can follow:
+  // The block being filled. Changed by pass_on() alone, in an order the handler can follow:
   // used_ to 0, then current_offset_, then current_ (its block's offset is set before).
   std::atomic<std::size_t> current_ = 0;
   char* current_bytes_ = nullptr;
