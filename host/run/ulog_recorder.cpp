@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cstring>
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <optional>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "common/content_hash.hpp"
-#include "common/text_file.hpp"
 #include "common/version.hpp"
 #include "sim/random.hpp"
 
@@ -48,14 +52,40 @@ void units(ulog::Writer& w) {
     if (!f.unit.empty()) w.info(fmt::format("unit/{}/{}", T::name, f.name), f.unit);
 }
 
-void plugin_info(ulog::Writer& w, const scenario::PluginChoice& c) {
+// content_hash of a library file's bytes, read through a mapping of the file: no copy, and
+// its pages are in the page cache already (the library is loaded). Reading it into a string
+// cost Sim 3's run a millisecond (its LQR library is 0.6 MB). nullopt when it cannot be read.
+std::optional<uint64_t> library_hash(const std::filesystem::path& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  struct stat status {};
+  std::optional<uint64_t> hash;
+  if (::fstat(fd, &status) == 0 && status.st_size == 0) hash = content_hash({});
+  else if (status.st_size > 0) {
+    const std::size_t size = std::size_t(status.st_size);
+    void* bytes = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (bytes != MAP_FAILED) {
+      hash = content_hash(std::string_view(static_cast<const char*>(bytes), size));
+      ::munmap(bytes, size);
+    }
+  }
+  ::close(fd);
+  return hash;
+}
+
+// Each library's hash, computed once per log (Sim 3's three estimators share one library).
+using LibraryHashes = std::vector<std::pair<std::filesystem::path, std::optional<uint64_t>>>;
+
+void plugin_info(ulog::Writer& w, const scenario::PluginChoice& c, LibraryHashes& hashes) {
   const std::string slot = ulog_name(c.slot);
   const gnc_plugin_descriptor& d = *c.plugin->descriptor;
   w.info(fmt::format("plugin/{}/id", slot), std::string_view(d.id));
   w.info(fmt::format("plugin/{}/version", slot), std::string_view(d.version));
   w.info(fmt::format("plugin/{}/library", slot), c.plugin->file.string());
-  if (const std::optional<std::string> library = read_text_file(c.plugin->file))
-    w.info(fmt::format("plugin/{}/hash", slot), fmt::format("{:016x}", content_hash(*library)));
+  auto known = std::find_if(hashes.begin(), hashes.end(), [&](const auto& h) { return h.first == c.plugin->file; });
+  if (known == hashes.end()) known = hashes.insert(hashes.end(), {c.plugin->file, library_hash(c.plugin->file)});
+  if (const std::optional<uint64_t> hash = known->second)
+    w.info(fmt::format("plugin/{}/hash", slot), fmt::format("{:016x}", *hash));
   for (uint32_t i = 0; i < d.param_count && i < c.params.size(); ++i) {
     const gnc_param_spec& spec = d.params[i];
     const scenario::ParamValue& v = c.params[i];
@@ -149,10 +179,11 @@ void UlogRecorder::begin(const scenario::Scenario& sc, const FlightComputer& com
   units<OpticalFlowRecord>(writer_);
   units<WindRecord>(writer_);
   if (sc.output.log_truth_every_step) units<StepTruthRecord>(writer_);
-  plugin_info(writer_, sc.guidance);
-  for (const scenario::PluginChoice& n : sc.navigation) plugin_info(writer_, n);
-  plugin_info(writer_, sc.controller);
-  if (sc.recovery_controller) plugin_info(writer_, *sc.recovery_controller);
+  LibraryHashes hashes;
+  plugin_info(writer_, sc.guidance, hashes);
+  for (const scenario::PluginChoice& n : sc.navigation) plugin_info(writer_, n, hashes);
+  plugin_info(writer_, sc.controller, hashes);
+  if (sc.recovery_controller) plugin_info(writer_, *sc.recovery_controller, hashes);
 
   subscribe<TruthRecord>();
   subscribe<EstimateRecord>();
@@ -175,7 +206,8 @@ void UlogRecorder::begin(const scenario::Scenario& sc, const FlightComputer& com
 void UlogRecorder::signals(double t_s, const SignalTable& table) {
   const uint64_t timestamp = ulog::timestamp_us(t_s);
   for (DebugTopic& d : debug_) {
-    if (d.records++ % decimation_ != 0) continue;
+    if (--d.until_next != 0) continue;
+    d.until_next = decimation_;
     char* out = debug_record_.data();
     std::memcpy(out, &timestamp, 8);
     std::memcpy(out + 8, &t_s, 8);
