@@ -64,8 +64,11 @@ int export_log(const fs::path& given, bool csv, bool mat, fs::path output) {
     ulog::export_mat(log, output / (stem + ".mat"));
     fmt::print("wrote {}\n", (output / (stem + ".mat")).string());
   }
-  // Last: a log that is not gnclab's has no flight-tick table, and says so after the rest.
-  if (csv) {
+  // Last: a log that is not gnclab's has no flight-tick table, and says so after the rest. A
+  // board's telemetry (gnclab firmware ... --telemetry) has none by nature: no truth, no sensors.
+  if (csv && log.find_info("telemetry/every_ticks")) {
+    fmt::print("no flight-tick table (log.csv): a board's telemetry holds no truth or sensors\n");
+  } else if (csv) {
     ulog::export_flight_table(log, output / "log.csv");
     fmt::print("wrote {}\n", (output / "log.csv").string());
   }

@@ -11,20 +11,10 @@
 
 #include "common/content_hash.hpp"
 #include "common/version.hpp"
+#include "log/debug_topics.hpp"
 #include "sim/random.hpp"
 
 namespace gnc::run {
-
-std::string ulog_name(std::string_view slot) {
-  std::string name;
-  for (char c : slot) {
-    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
-    if (keep) name += c;
-    else if (!name.empty() && name.back() != '_') name += '_';
-  }
-  while (!name.empty() && name.back() == '_') name.pop_back();
-  return name;
-}
 
 UlogRecorder::UlogRecorder(const std::filesystem::path& file, uint64_t decimation, std::string variant)
     : writer_(file), decimation_(std::max<uint64_t>(decimation, 1)), variant_(std::move(variant)) {}
@@ -77,7 +67,7 @@ std::optional<uint64_t> library_hash(const std::filesystem::path& file) {
 using LibraryHashes = std::vector<std::pair<std::filesystem::path, std::optional<uint64_t>>>;
 
 void plugin_info(ulog::Writer& w, const scenario::PluginChoice& c, LibraryHashes& hashes) {
-  const std::string slot = ulog_name(c.slot);
+  const std::string slot = ulog::topic_name(c.slot);
   const gnc_plugin_descriptor& d = *c.plugin->descriptor;
   w.info(fmt::format("plugin/{}/id", slot), std::string_view(d.id));
   w.info(fmt::format("plugin/{}/version", slot), std::string_view(d.version));
@@ -128,23 +118,11 @@ void UlogRecorder::begin(const scenario::Scenario& sc, const FlightComputer& com
 
   // One debug topic per plugin instance: its signals are consecutive, named "<slot>.<signal>".
   const SignalTable& table = computer.signals();
-  std::vector<std::string> debug_formats, debug_names;
-  for (std::size_t i = 0; i < table.names.size();) {
-    const std::string slot = table.names[i].substr(0, table.names[i].find('.'));
-    const std::string topic = "debug_" + ulog_name(slot);
-    std::string format = topic + ":uint64_t timestamp;double t_s;";
-    std::size_t n = 0;
-    for (; i + n < table.names.size() && table.names[i + n].starts_with(slot + "."); ++n) {
-      const std::string signal = table.names[i + n].substr(slot.size() + 1);
-      format += fmt::format("float {};", signal);
-      if (!table.units[i + n].empty()) writer_.info(fmt::format("unit/{}/{}", topic, signal), table.units[i + n]);
-    }
-    writer_.format(format);
-    writer_.info(fmt::format("slot/{}", topic), slot);
-    debug_names.push_back(topic);
-    debug_.push_back({0, i, n});
-    debug_record_.resize(std::max(debug_record_.size(), 16 + 4 * n));
-    i += n;
+  const std::vector<ulog::DebugTopic> debug_topics = ulog::debug_topics(table.names);
+  ulog::define_debug_topics(writer_, debug_topics, table.names, table.units);
+  for (const ulog::DebugTopic& t : debug_topics) {
+    debug_.push_back({0, t.first, t.count});
+    debug_record_.resize(std::max(debug_record_.size(), 16 + 4 * t.count));
   }
 
   writer_.info("sys_name", std::string_view("gnclab"));
@@ -199,7 +177,7 @@ void UlogRecorder::begin(const scenario::Scenario& sc, const FlightComputer& com
   subscribe<FaultRecord>();
   subscribe<WindRecord>();
   if (sc.output.log_truth_every_step) subscribe<StepTruthRecord>();
-  for (std::size_t k = 0; k < debug_.size(); ++k) debug_[k].id = writer_.subscribe(debug_names[k]);
+  for (std::size_t k = 0; k < debug_.size(); ++k) debug_[k].id = writer_.subscribe(debug_topics[k].name);
   messages(computer);
 }
 

@@ -88,7 +88,4 @@ class UlogRecorder {
   std::vector<std::pair<std::string, std::size_t>> written_;  // messages written per plugin
 };
 
-// A ULog name from a slot ("navigation[2]" -> "navigation_2"): [a-zA-Z0-9_].
-std::string ulog_name(std::string_view slot);
-
 }  // namespace gnc::run
