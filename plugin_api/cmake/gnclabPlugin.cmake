@@ -185,6 +185,11 @@ find_program(GNCLAB_ARM_AR arm-none-eabi-ar)
 find_program(GNCLAB_ARM_NM arm-none-eabi-nm)
 find_program(GNCLAB_ARM_READELF arm-none-eabi-readelf)
 find_program(GNCLAB_ARM_OBJDUMP arm-none-eabi-objdump)
+if(NOT GNCLAB_ARM_CXX OR NOT GNCLAB_ARM_CC OR NOT GNCLAB_ARM_OBJDUMP)
+  message(STATUS "gnclab: no arm-none-eabi-gcc toolchain on PATH, so plugins get no cortex-m4f firmware "
+                 "archive (install gcc-arm-none-eabi, binutils-arm-none-eabi and libstdc++-arm-none-eabi-newlib, "
+                 "then configure again)")
+endif()
 
 # The sources of `target` and of the static and object libraries of this project it links.
 function(_gnc_archive_sources target out)
