@@ -6,7 +6,7 @@
 gnc_label_tests(firmware)
 
 gnc_add_test(test_firmware
-  SOURCES link_test.cpp link_budget_test.cpp esc_test.cpp state_machine_test.cpp app_test.cpp generator_test.cpp
+  SOURCES link_test.cpp link_budget_test.cpp telemetry_log_test.cpp esc_test.cpp state_machine_test.cpp app_test.cpp generator_test.cpp
           board_computer_test.cpp test_plugins.cpp
   LIBS gnclab_firmware_app gnclab_firmware_host gnclab_sim)
 # A board that floods or poisons the link, started by the host in place of an image.
