@@ -10,29 +10,15 @@
 #include "common/error.hpp"
 #include "core/link/messages.hpp"
 #include "firmware/link_budget.hpp"
-#include "firmware/process.hpp"
+#include "firmware/board_link.hpp"
 
 namespace gnc::firmware {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-std::vector<std::string> qemu_command(const fs::path& elf, const fs::path& semihosting_log) {
-  // -icount shift=0: one instruction per virtual nanosecond, deterministic, so the board's
-  // timer counts instructions. The UART is the link, on QEMU's stdin/stdout; semihosting
-  // output (fault reasons) goes to a file so it never mixes with the link.
-  return {"qemu-system-arm", "-M", "mps2-an386", "-nographic", "-monitor", "none",
-          "-serial", "stdio", "-icount", "shift=0",
-          "-chardev", "file,id=semihosting,path=" + semihosting_log.string(),
-          "-semihosting-config", "enable=on,target=native,chardev=semihosting",
-          "-kernel", elf.string()};
-}
-
 namespace {
 
-// A board boots in well under a second; QEMU on a loaded machine, with an LQR design to solve
-// in software double precision, may take much longer.
-constexpr auto boot_timeout = 60s;
 constexpr auto tick_timeout = 30s;
 
 // A board may send a message on every tick (a plugin warning at each step, 119 a second): the
@@ -63,26 +49,19 @@ class LinkComputer final : public BoardComputer {
                const BoardOptions& options)
       : scenario_(sc),
         feedback_truth_(sc.simulation.feedback == scenario::Feedback::truth),
-        calibration_s_(run::flight_config(sc).calibration_s) {
+        calibration_s_(run::flight_config(sc).calibration_s),
+        link_(image, logs, [this](const link::Text& text) { on_text(text); }) {
     for (const scenario::PluginChoice* c : choices()) slots_.push_back({c->plugin->descriptor, nullptr, 0, false});
     messages_.resize(slots_.size());
     last_message_.resize(slots_.size());
-    std::error_code ec;
-    fs::create_directories(logs, ec);
-    const fs::path log = logs / "board.log";
-    std::ofstream(log, std::ios::trunc);
-    if (image.board == Board::sitl) {
-      process_ = std::make_unique<ChildProcess>(std::vector<std::string>{image.executable.string()}, log);
-    } else {
-      if (find_program("qemu-system-arm").empty())
-        throw Error("'qemu-system-arm' is not on PATH; processor-in-the-loop needs it: install "
-                    "qemu-system-arm (third_party/setup.sh installs everything gnclab needs)");
-      const fs::path semihosting = logs / "semihosting.log";
-      process_ = std::make_unique<ChildProcess>(qemu_command(image.executable, semihosting), log);
-    }
-    boot(image);
+    const BoardIdentity id = link_.boot(image, sc.file, slots_.size());
+    hello_ = id.hello;
+    estimated_fields_ = id.hello.estimated_fields;
+    signals_.names = id.signal_names;
+    signals_.units = id.signal_units;
+    signals_.values.assign(id.signal_names.size(), 0.0f);
     if (options.telemetry_every_ticks || options.telemetry_within_budget) start_telemetry(options, logs);
-    send(link::Start{});
+    link_.send(link::Start{});
   }
 
   ~LinkComputer() override {
@@ -104,7 +83,7 @@ class LinkComputer final : public BoardComputer {
                               "value beyond what the link carries (firmware/core/link/"
                               "messages.hpp limits); the board would take the tick as a missed "
                               "sample, so the run was stopped", in.time_s));
-    send(frame);
+    link_.send(frame);
     const link::MotorFrame& m = wait_for_motors(in.tick);
     out.mode = m.mode;
     out.estimate = m.estimate;
@@ -183,52 +162,6 @@ class LinkComputer final : public BoardComputer {
     return got && link::decode(reader.frame(), decoded);
   }
 
-  template <class Message>
-  void send(const Message& m) {
-    uint8_t wire[link::max_wire];
-    const std::size_t size = link::encode(m, wire, sizeof wire);
-    if (!size) throw Error("internal error: a link frame did not fit");
-    process_->write(wire, size);
-  }
-
-  // Reads until one frame arrives; handles text and ack frames on the way.
-  const link::Frame& next_frame(std::chrono::milliseconds timeout, const char* waiting_for) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    for (;;) {
-      while (at_ < got_) {
-        ++wire_bytes_;
-        if (!reader_.push(buffer_[at_++])) continue;
-        frame_wire_bytes_ = wire_bytes_;  // its bytes since the last frame's delimiter
-        wire_bytes_ = 0;
-        const link::Frame& f = reader_.frame();
-        link::Text text;
-        if (link::decode(f, text)) {
-          on_text(text);
-          continue;
-        }
-        link::Ack ack;
-        if (link::decode(f, ack)) {
-          if (ack.status != link::ack_status::accepted)
-            throw Error(fmt::format("the board refused command 0x{:02x} (status {})",
-                                    unsigned(ack.command), ack.status));
-          continue;
-        }
-        return f;
-      }
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-          deadline - std::chrono::steady_clock::now());
-      if (left <= 0ms && reader_.other_version())
-        throw Error(fmt::format("the board speaks link protocol version {}, this gnclab {}: rebuild the image "
-                                "with this gnclab (gnclab firmware build)", reader_.other_version(),
-                                link::protocol_version));
-      if (left <= 0ms)
-        throw Error(fmt::format("the board sent no {} within {} s; see {}", waiting_for,
-                                timeout.count() / 1000, process_->log().string()));
-      at_ = 0;
-      got_ = process_->read(buffer_, sizeof buffer_, left);
-    }
-  }
-
   void on_text(const link::Text& text) {
     if (text.level == GNC_LOG_INFO && text.plugin == link::no_plugin) {
       if (notes_.size() < kept_messages) notes_.emplace_back(text.text);
@@ -239,43 +172,6 @@ class LinkComputer final : public BoardComputer {
       messages_[text.plugin].add(text.text);
       last_message_[text.plugin] = text.text;  // a failure's reason is its plugin's last word
     }
-    if (text.level == GNC_LOG_ERROR && !booted_) boot_error_ = text.text;
-  }
-
-  void boot(const BuiltImage& image) {
-    link::Hello& hello = hello_;
-    try {
-      while (!link::decode(next_frame(boot_timeout, "hello"), hello)) {
-      }
-    } catch (const Error& e) {
-      if (!boot_error_.empty())
-        throw Error(fmt::format("{}: the board did not boot: {}", scenario_.file.string(), boot_error_));
-      throw;
-    }
-    const link::BoardId expected =
-        image.board == Board::sitl ? link::BoardId::sitl : link::BoardId::qemu_an386;
-    if (hello.board != uint8_t(expected))
-      throw Error(fmt::format("the image answers as board {} where {} was started; rebuild it",
-                              hello.board, board_name(image.board)));
-    if (hello.image_id != image.generated.image_id)
-      throw Error(fmt::format("the board runs image {:08x} but {} generates {:08x}; rebuild it "
-                              "with gnclab firmware build", hello.image_id,
-                              scenario_.file.string(), image.generated.image_id));
-    if (hello.plugin_count != slots_.size())
-      throw Error("the board's plugins are not the scenario's; rebuild the image");
-    estimated_fields_ = hello.estimated_fields;
-    link::PluginInfo plugin;
-    for (uint8_t p = 0; p < hello.plugin_count;)
-      if (link::decode(next_frame(boot_timeout, "plugin list"), plugin) && plugin.index == p) ++p;
-    link::SignalInfo signal;
-    for (uint8_t s = 0; s < hello.signal_count;) {
-      if (!link::decode(next_frame(boot_timeout, "signal list"), signal) || signal.index != s) continue;
-      signals_.names.emplace_back(signal.name);
-      signals_.units.emplace_back(signal.unit);
-      signals_.values.push_back(0.0f);
-      ++s;
-    }
-    booted_ = true;
   }
 
   std::optional<TelemetryReport> finish_telemetry() override {
@@ -299,17 +195,17 @@ class LinkComputer final : public BoardComputer {
     telemetry_log_ = std::make_unique<TelemetryLog>(logs / "telemetry.ulg", hello_, rate_hz, telemetry_.every_ticks,
                                                     signals_.names, signals_.units);
     const uint64_t mask = signals >= 64 ? ~uint64_t(0) : (uint64_t(1) << signals) - 1;
-    send(link::ConfigureTelemetry{uint16_t(std::min<uint32_t>(telemetry_.every_ticks, UINT16_MAX)), mask});
+    link_.send(link::ConfigureTelemetry{uint16_t(std::min<uint32_t>(telemetry_.every_ticks, UINT16_MAX)), mask});
   }
 
   const link::MotorFrame& wait_for_motors(uint32_t tick) {
     for (;;) {
-      const link::Frame& f = next_frame(tick_timeout, "motor frame");
+      const link::Frame& f = link_.next_frame(tick_timeout, "motor frame");
       if (f.type == link::Type::telemetry && telemetry_log_) {
         if (!link::decode(f, telemetry_frame_))
           throw Error(fmt::format("the board's telemetry before tick {} was rejected: a NaN, an infinity or a "
                                   "value beyond the link's limits; the run was stopped", tick));
-        telemetry_log_->record(telemetry_frame_, frame_wire_bytes_);
+        telemetry_log_->record(telemetry_frame_, link_.frame_wire_bytes());
         continue;
       }
       if (f.type != link::Type::motors) continue;
@@ -324,22 +220,16 @@ class LinkComputer final : public BoardComputer {
   const scenario::Scenario& scenario_;
   bool feedback_truth_;
   float calibration_s_;
-  std::unique_ptr<ChildProcess> process_;
   std::vector<flight::PluginSlot> slots_;  // stand-ins naming each plugin in fault reports
   std::vector<Messages> messages_;  // each plugin's warnings and errors
   std::vector<std::string> last_message_;
+  std::vector<std::string> notes_;
+  BoardLink link_;  // after the members on_text fills: it may call it while booting
   run::SignalTable signals_;
   uint32_t estimated_fields_ = 0;
-  bool booted_ = false;
-  std::string boot_error_;
-  std::vector<std::string> notes_;
   StepCost cost_;
-  link::FrameReader reader_;
-  uint8_t buffer_[4096];
-  std::size_t at_ = 0, got_ = 0;
   link::MotorFrame motors_;
   link::Hello hello_;
-  std::size_t wire_bytes_ = 0, frame_wire_bytes_ = 0;
   std::unique_ptr<TelemetryLog> telemetry_log_;
   link::Telemetry telemetry_frame_;
   TelemetryReport telemetry_;

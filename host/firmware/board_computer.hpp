@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/board_link.hpp"
 #include "firmware/image_build.hpp"
 #include "firmware/telemetry_log.hpp"
 #include "run/flight_computer.hpp"
@@ -60,9 +61,5 @@ std::unique_ptr<BoardComputer> start_board(const scenario::Scenario& scenario,
                                            const BuiltImage& image,
                                            const std::filesystem::path& log_folder,
                                            const BoardOptions& options = {});
-
-// The QEMU command line of a processor-in-the-loop run (exposed for the README and tests).
-std::vector<std::string> qemu_command(const std::filesystem::path& elf,
-                                      const std::filesystem::path& semihosting_log);
 
 }  // namespace gnc::firmware

@@ -89,8 +89,9 @@ set_tests_properties(firmware.sitl_flies_a_prebuilt_image firmware.sitl_log_equa
 # An installed gnclab builds and flies images with the source and build trees out of the way.
 gnc_firmware_test(installed_gnclab_builds_images_alone bash "${here}/installed_standalone.sh"
   "${CMAKE_BINARY_DIR}" "${PROJECT_SOURCE_DIR}")
+# (cmake --install writes the build tree's install_manifest.txt: one install at a time.)
 set_tests_properties(firmware.installed_gnclab_builds_images_alone PROPERTIES LABELS pil TIMEOUT 600
-  SKIP_RETURN_CODE 77)
+  SKIP_RETURN_CODE 77 RESOURCE_LOCK gnclab_install)
 # Out-of-tree C and C++ plugins, built against the installed prefix alone, in run, SITL and PIL;
 # a stale and a missing archive refused.
 gnc_firmware_test(out_of_tree_plugins_fly_in_sitl_and_pil bash "${here}/out_of_tree_firmware.sh"

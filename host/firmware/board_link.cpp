@@ -1,0 +1,111 @@
+#include "firmware/board_link.hpp"
+
+#include <fmt/format.h>
+#include <fstream>
+
+#include "common/error.hpp"
+
+namespace gnc::firmware {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+std::vector<std::string> qemu_command(const fs::path& elf, const fs::path& semihosting_log) {
+  // -icount shift=0: one instruction per virtual nanosecond, deterministic, so the board's
+  // timer counts instructions. The UART is the link, on QEMU's stdin/stdout; semihosting
+  // output (fault reasons) goes to a file so it never mixes with the link.
+  return {"qemu-system-arm", "-M", "mps2-an386", "-nographic", "-monitor", "none",
+          "-serial", "stdio", "-icount", "shift=0",
+          "-chardev", "file,id=semihosting,path=" + semihosting_log.string(),
+          "-semihosting-config", "enable=on,target=native,chardev=semihosting",
+          "-kernel", elf.string()};
+}
+
+BoardLink::BoardLink(const BuiltImage& image, const fs::path& logs, std::function<void(const link::Text&)> on_text)
+    : on_text_(std::move(on_text)) {
+  std::error_code ec;
+  fs::create_directories(logs, ec);
+  const fs::path log = logs / "board.log";
+  std::ofstream(log, std::ios::trunc);
+  if (image.board == Board::sitl) {
+    process_ = std::make_unique<ChildProcess>(std::vector<std::string>{image.executable.string()}, log);
+  } else {
+    if (find_program("qemu-system-arm").empty())
+      throw Error("'qemu-system-arm' is not on PATH; processor-in-the-loop needs it: install "
+                  "qemu-system-arm (third_party/setup.sh installs everything gnclab needs)");
+    process_ = std::make_unique<ChildProcess>(qemu_command(image.executable, logs / "semihosting.log"), log);
+  }
+}
+
+const link::Frame& BoardLink::next_frame(std::chrono::milliseconds timeout, const char* waiting_for) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    while (at_ < got_) {
+      ++wire_bytes_;
+      if (!reader_.push(buffer_[at_++])) continue;
+      frame_wire_bytes_ = wire_bytes_;
+      wire_bytes_ = 0;
+      const link::Frame& f = reader_.frame();
+      link::Text text;
+      if (link::decode(f, text)) {
+        if (text.level == GNC_LOG_ERROR && !booted_) boot_error_ = text.text;
+        on_text_(text);
+        continue;
+      }
+      link::Ack ack;
+      if (link::decode(f, ack)) {
+        if (ack.status != link::ack_status::accepted)
+          throw Error(fmt::format("the board refused command 0x{:02x} (status {})", unsigned(ack.command),
+                                  ack.status));
+        continue;
+      }
+      return f;
+    }
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left <= 0ms && reader_.other_version())
+      throw Error(fmt::format("the board speaks link protocol version {}, this gnclab {}: rebuild the image "
+                              "with this gnclab (gnclab firmware build)", reader_.other_version(),
+                              link::protocol_version));
+    if (left <= 0ms)
+      throw Error(fmt::format("the board sent no {} within {} s; see {}", waiting_for, timeout.count() / 1000,
+                              process_->log().string()));
+    at_ = 0;
+    got_ = process_->read(buffer_, sizeof buffer_, left);
+  }
+}
+
+BoardIdentity BoardLink::boot(const BuiltImage& image, const fs::path& scenario_file, std::size_t plugin_count) {
+  BoardIdentity id;
+  link::Hello& hello = id.hello;
+  try {
+    while (!link::decode(next_frame(board_boot_timeout, "hello"), hello)) {
+    }
+  } catch (const Error&) {
+    if (!boot_error_.empty())
+      throw Error(fmt::format("{}: the board did not boot: {}", scenario_file.string(), boot_error_));
+    throw;
+  }
+  const link::BoardId expected = image.board == Board::sitl ? link::BoardId::sitl : link::BoardId::qemu_an386;
+  if (hello.board != uint8_t(expected))
+    throw Error(fmt::format("the image answers as board {} where {} was started; rebuild it", hello.board,
+                            board_name(image.board)));
+  if (hello.image_id != image.generated.image_id)
+    throw Error(fmt::format("the board runs image {:08x} but {} generates {:08x}; rebuild it with gnclab "
+                            "firmware build", hello.image_id, scenario_file.string(), image.generated.image_id));
+  if (hello.plugin_count != plugin_count) throw Error("the board's plugins are not the scenario's; rebuild the image");
+  link::PluginInfo plugin;
+  while (id.plugins.size() < hello.plugin_count)
+    if (link::decode(next_frame(board_boot_timeout, "plugin list"), plugin) && plugin.index == id.plugins.size())
+      id.plugins.push_back(plugin);
+  link::SignalInfo signal;
+  while (id.signal_names.size() < hello.signal_count) {
+    if (!link::decode(next_frame(board_boot_timeout, "signal list"), signal) || signal.index != id.signal_names.size())
+      continue;
+    id.signal_names.emplace_back(signal.name);
+    id.signal_units.emplace_back(signal.unit);
+  }
+  booted_ = true;
+  return id;
+}
+
+}  // namespace gnc::firmware

@@ -1,0 +1,78 @@
+// The host's end of a board's link: the board's process (the SITL program, or the Cortex-M4F
+// image under QEMU) with the link on its stdin/stdout, frames out and in, and the boot
+// handshake (hello, then each plugin's and signal's info), checked against the image the host
+// built. Text frames go to a handler; acks are checked on the way.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/error.hpp"
+#include "core/link/messages.hpp"
+#include "firmware/image_build.hpp"
+#include "firmware/process.hpp"
+
+namespace gnc::firmware {
+
+// What a board said of itself at boot.
+struct BoardIdentity {
+  link::Hello hello;
+  std::vector<link::PluginInfo> plugins;                 // in index order
+  std::vector<std::string> signal_names, signal_units;  // "<slot>.<signal>", in index order
+};
+
+// A board boots in well under a second; QEMU on a loaded machine, with an LQR design to solve
+// in software double precision, may take much longer.
+inline constexpr std::chrono::milliseconds board_boot_timeout{60'000};
+
+class BoardLink {
+ public:
+  // Starts `image`; the board's stderr and QEMU's messages go to <log_folder>/board.log (a
+  // PIL board's semihosting output to semihosting.log). Throws gnc::Error when it cannot start.
+  BoardLink(const BuiltImage& image, const std::filesystem::path& log_folder,
+            std::function<void(const link::Text&)> on_text);
+
+  template <class Message>
+  void send(const Message& m) {
+    uint8_t wire[link::max_wire];
+    const std::size_t size = link::encode(m, wire, sizeof wire);
+    if (!size) throw Error("internal error: a link frame did not fit");
+    process_->write(wire, size);
+  }
+
+  // The next frame that is neither text (handed to on_text) nor an accepted ack. Throws
+  // gnc::Error when none comes within `timeout` (naming `waiting_for`), the board refused a
+  // command, or speaks another protocol version.
+  const link::Frame& next_frame(std::chrono::milliseconds timeout, const char* waiting_for);
+  // The wire bytes of the frame next_frame returned last (since the delimiter before it).
+  std::size_t frame_wire_bytes() const { return frame_wire_bytes_; }
+
+  // Waits for the board's hello and lists and checks them against `image` and the scenario's
+  // `plugin_count` plugins. Throws gnc::Error naming `scenario_file` and the board's own
+  // reason (its last error text) when it does not boot.
+  BoardIdentity boot(const BuiltImage& image, const std::filesystem::path& scenario_file,
+                     std::size_t plugin_count);
+
+  const std::filesystem::path& log() const { return process_->log(); }
+
+ private:
+  std::unique_ptr<ChildProcess> process_;
+  std::function<void(const link::Text&)> on_text_;
+  std::string boot_error_;  // the last error text before the board booted
+  bool booted_ = false;
+  link::FrameReader reader_;
+  uint8_t buffer_[4096];
+  std::size_t at_ = 0, got_ = 0;
+  std::size_t wire_bytes_ = 0, frame_wire_bytes_ = 0;
+};
+
+// The QEMU command line of a processor-in-the-loop run (exposed for the README and tests).
+std::vector<std::string> qemu_command(const std::filesystem::path& elf,
+                                      const std::filesystem::path& semihosting_log);
+
+}  // namespace gnc::firmware
