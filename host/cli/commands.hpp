@@ -44,6 +44,7 @@ Action add_report_command(CLI::App& gnclab);
 Action add_firmware_command(CLI::App& gnclab);
 Action add_bench_command(CLI::App& gnclab);
 Action add_log_command(CLI::App& gnclab);
+Action add_station_command(CLI::App& gnclab);
 
 // Validators shared by the commands.
 // A whole number >= 0 (CLI11 alone would read "-1" as 2^64 - 1 for an unsigned option).

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   const std::pair<const char*, Action (*)(CLI::App&)> definitions[] = {
       {"run", add_run_command},         {"check", add_check_command},   {"plugins", add_plugins_command},
       {"compare", add_compare_command}, {"report", add_report_command}, {"firmware", add_firmware_command},
-      {"bench", add_bench_command},     {"log", add_log_command}};
+      {"bench", add_bench_command},     {"log", add_log_command},       {"station", add_station_command}};
   std::map<std::string, Action> actions;
   for (const auto& [name, add] : definitions) actions[name] = add(app);
 

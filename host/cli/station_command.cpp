@@ -1,0 +1,202 @@
+// gnclab station: a ground station in the browser for a board in the simulator's loop (SITL),
+// paced to the wall clock; start and emergency stop from the page, recorded as
+// gnclab firmware sitl records a flight.
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <optional>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "common/error.hpp"
+#include "common/text_file.hpp"
+#include "compare/interrupt.hpp"
+#include "firmware/image_build.hpp"
+#include "run/log_files.hpp"
+#include "run/simulation.hpp"
+#include "scenario/scenario.hpp"
+#include "station/access.hpp"
+#include "station/events_file.hpp"
+#include "station/server.hpp"
+#include "station/station_board.hpp"
+
+namespace gnc::cli {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+constexpr const char* station_footer = R"(Builds the SITL image of SCENARIO into DIR/image (or flies the one --image names), starts
+it and serves a page at the printed URL: link health, the board's hello, live plots of any
+telemetry field or plugin signal, start (with a confirmation) and an EMERGENCY STOP (no
+confirmation; also the space or escape key). The flight runs in lockstep with the simulator,
+paced to the wall clock (--rate); after calibration it waits, simulated time standing still,
+for start from the page (or --start-at-tick). The emergency stop goes to the board at once and
+again each tick until it acknowledges; Ctrl-C sends it too before the station exits. After an
+acknowledged stop the rest of the flight runs unpaced, so the recording completes.
+
+Security: the server listens on 127.0.0.1 (other interfaces only with --listen) and refuses
+(403) every request without the run's random token, with a Host that does not name it, or from
+a page of another origin. The first page opened controls; others are read-only (they can still
+stop).
+
+Writes DIR/log.ulg, DIR/metrics.json and DIR/board.log as gnclab firmware sitl does, and
+DIR/station.json (the start and stop ticks); default DIR: out/<scenario>-station.
+Exit codes: 0 success, 1 bad input or a failed build, 2 bad command line, 3 the flight ended
+early (a crash after an emergency stop in the air included), 130 Ctrl-C during the flight.)";
+
+namespace {
+
+struct StationArgs {
+  fs::path scenario, output;
+  std::optional<std::string> variant;
+  std::optional<uint64_t> seed;
+  std::optional<double> duration_s;
+  std::optional<fs::path> image;
+  double rate = 1;
+  uint16_t port = 0;
+  std::string listen = "127.0.0.1";
+  std::optional<uint32_t> start_at_tick;
+  bool exit_when_done = false;
+};
+
+// The SITL board inherits an ignored SIGINT: Ctrl-C on the terminal reaches the whole process
+// group, and the board must live to receive the emergency stop.
+std::unique_ptr<station::StationBoard> start_board_ignoring_ctrl_c(
+    const scenario::Scenario& sc, const firmware::BuiltImage& image, const fs::path& out,
+    const station::FlightOptions& options, std::function<bool()> interrupted) {
+  struct sigaction ignore {}, previous {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  sigaction(SIGINT, &ignore, &previous);
+  try {
+    auto board = station::StationBoard::start(sc, image, out, options, std::move(interrupted));
+    sigaction(SIGINT, &previous, nullptr);
+    return board;
+  } catch (...) {
+    sigaction(SIGINT, &previous, nullptr);
+    throw;
+  }
+}
+
+int station_main(const StationArgs& a) {
+  plugins::Registry registry = default_registry();
+  const OneRun one = select_run(a.scenario, a.variant, a.seed, registry);
+  print_scenario_warnings(one.scenario);
+  scenario::Scenario sc = one.scenario;
+  if (a.duration_s) sc.simulation.duration_s = *a.duration_s;
+  fs::path out = a.output;
+  if (out.empty()) {
+    out = fs::path("out") / (a.scenario.stem().string() + "-station");
+    if (!one.variant_folder.empty()) out /= one.variant_folder;
+  }
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw Error(fmt::format("cannot create the output folder '{}': {}; choose another with -o", out.string(), ec.message()));
+  fs::remove(out / "metrics.json", ec);
+  fs::remove(out / "station.json", ec);
+  write_text_file(out / "scenario.toml", sc.text);
+  const firmware::BuiltImage image = [&] {
+    if (a.image) return firmware::prebuilt_image(sc, firmware::Board::sitl, *a.image);
+    // As gnclab firmware sitl: a first build takes a minute on a small machine, so say so.
+    fmt::print("building the sitl image in {} (its log: {}) ...\n", (out / "image").string(),
+               (out / "image" / "build-sitl.log").string());
+    std::fflush(stdout);
+    return firmware::build_image(sc, firmware::Board::sitl, out / "image");
+  }();
+
+  std::unique_ptr<compare::InterruptRequests> interrupts;
+  auto interrupted = [&interrupts] { return interrupts && interrupts->signal() != 0; };
+  station::FlightOptions options;
+  options.rate = a.rate;
+  options.start_at_tick = a.start_at_tick;
+  const std::unique_ptr<station::StationBoard> board = start_board_ignoring_ctrl_c(sc, image, out, options, interrupted);
+  interrupts = std::make_unique<compare::InterruptRequests>();
+  const run::RunLogFiles logs(sc, out, sc.output.log, one.variant);
+
+  station::Server server(board->hub(), a.listen, a.port, station::random_token());
+  fmt::print("gnclab station: {} on the sitl board ({} plugins), rate {}x; open\n  {}\n", sc.name,
+             board->hub().info().plugins.size(), a.rate, server.url());
+  if (!a.start_at_tick) fmt::print("the flight waits for start on the page after calibration; Ctrl-C sends the emergency stop\n");
+  std::fflush(stdout);
+
+  const run::RunResult result = run::simulate(sc, logs.logs(), *board);
+  const bool stopped_by_ctrl_c = interrupted();
+  if (stopped_by_ctrl_c) board->stop_now("Ctrl-C");
+  const station::StationEvents events = board->events();
+  const std::string summary = fmt::format("{} after {:.3f} s ({} flight ticks){}", run::status_name(result.status),
+                                          result.end_time_s, result.ticks,
+                                          events.stop_sent_before_tick
+                                              ? fmt::format("; emergency stop ({}) before tick {}", events.stop_source,
+                                                            *events.stop_sent_before_tick)
+                                              : "");
+  board->hub().update([&](station::LiveState& live, station::LinkCounters&) {
+    live.ended = true;
+    live.end_summary = summary;
+  });
+  write_metrics_json(out / "metrics.json", sc, result, "sitl");
+  station::write_events_file(out / "station.json", events, board->hub().live(), board->hub().info());
+  fmt::print("{} (station): {}\n", sc.name, summary);
+  for (const std::string& w : board->warnings()) fmt::print(stderr, "gnclab: warning: {}\n", w);
+  fmt::print("wrote {}\n", out.string());
+  std::fflush(stdout);
+  if (a.exit_when_done) std::this_thread::sleep_for(1s);  // the pages' last update shows the end
+  if (!a.exit_when_done && !stopped_by_ctrl_c) {
+    fmt::print("the flight is over; the page stays up until Ctrl-C\n");
+    std::fflush(stdout);
+    while (!interrupted()) std::this_thread::sleep_for(50ms);
+    board->stop_now("Ctrl-C");
+  }
+  if (stopped_by_ctrl_c) return 130;
+  if (result.status != run::RunStatus::completed) {
+    fmt::print(stderr, "gnclab: the flight ended early: {}\n", result.message);
+    return exit_codes::run_stopped;
+  }
+  return exit_codes::ok;
+}
+
+}  // namespace
+
+Action add_station_command(CLI::App& gnclab) {
+  CLI::App* cmd = gnclab.add_subcommand("station", "ground station in the browser: live telemetry, start, emergency stop, recording");
+  auto a = std::make_shared<StationArgs>();
+  cmd->add_option("--sitl", a->scenario, "fly SCENARIO's SITL image in the simulator's loop (the only board so far)")
+      ->type_name("SCENARIO")
+      ->required();
+  cmd->add_option("-o,--output", a->output, "output folder")->type_name("DIR");
+  cmd->add_option("--variant", a->variant, "a [[variant]] of a compare file, as gnclab run takes it")->type_name("NAME");
+  cmd->add_option("--seed", a->seed, "that seed's run, its dispersion draw included (default: the first)")
+      ->type_name("N")
+      ->check(non_negative_integer);
+  cmd->add_option("--duration", a->duration_s, "fly only the first S seconds")
+      ->type_name("S")
+      ->check(seconds_up_to(scenario::max_duration_s));
+  cmd->add_option("--image", a->image, "fly the SITL image built before in IMAGE_DIR (gnclab firmware build -o IMAGE_DIR)")
+      ->type_name("IMAGE_DIR");
+  cmd->add_option("--rate", a->rate, "simulated seconds per wall second (default 1: real time)")
+      ->type_name("R")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double r = 0;
+            try {
+              std::size_t used = 0;
+              r = std::stod(text, &used);
+              if (used != text.size()) r = 0;
+            } catch (...) {
+              r = 0;
+            }
+            return r > 0 && r <= 1e6 ? "" : fmt::format("--rate '{}': give a number > 0 and <= 1e6 (1 = real time)", text);
+          },
+          "", "rate"));
+  cmd->add_option("--port", a->port, "TCP port to serve on (default 0: a free one)")->type_name("N");
+  cmd->add_option("--listen", a->listen, "address to listen on (default 127.0.0.1; 0.0.0.0: every interface)")
+      ->type_name("ADDR");
+  cmd->add_option("--start-at-tick", a->start_at_tick, "send start before flight tick N instead of waiting for the page")
+      ->type_name("N")
+      ->check(CLI::Range(uint32_t(0), uint32_t(1) << 31));
+  cmd->add_flag("--exit-when-done", a->exit_when_done, "exit when the flight ends instead of serving the page until Ctrl-C");
+  cmd->footer(station_footer);
+  return [a] { return station_main(*a); };
+}
+
+}  // namespace gnc::cli

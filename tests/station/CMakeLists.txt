@@ -1,0 +1,31 @@
+# The ground station: its pure parts and its server (quick), and gnclab station flying the
+# demo's SITL image (firmware): the recording equal to gnclab firmware sitl's, and the page in
+# headless Chromium (browser): start, plots, emergency stop.
+gnc_label_tests(quick)
+gnc_add_test(test_station SOURCES access_test.cpp sample_ring_test.cpp pacer_test.cpp hub_test.cpp
+  server_test.cpp LIBS gnclab_station)
+
+set(here "${CMAKE_CURRENT_SOURCE_DIR}")
+set(out "${CMAKE_CURRENT_BINARY_DIR}/out")
+# The demo's SITL image that the firmware tests fly (target firmware_test_images).
+set(image "${PROJECT_BINARY_DIR}/tests/firmware/out/demo/sitl/image")
+add_test(NAME station.recording_equals_firmware_sitl
+  COMMAND sh "${here}/station_equals_sitl.sh" $<TARGET_FILE:gnclab> "${image}" "${out}/equals")
+add_test(NAME station.page_starts_plots_and_stops_in_headless_chromium
+  COMMAND bash "${here}/browser_check.sh" $<TARGET_FILE:gnclab> "${image}" "${out}/browser")
+set_tests_properties(station.recording_equals_firmware_sitl station.page_starts_plots_and_stops_in_headless_chromium
+  PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" ENVIRONMENT "GNC_PLUGIN_PATH=" TIMEOUT 300
+  RESOURCE_LOCK firmware_demo_sitl)
+set_tests_properties(station.recording_equals_firmware_sitl PROPERTIES LABELS firmware)
+set_tests_properties(station.page_starts_plots_and_stops_in_headless_chromium PROPERTIES LABELS browser)
+add_test(NAME station.help COMMAND gnclab station --help)
+set_tests_properties(station.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab station .*--sitl SCENARIO")
+add_test(NAME station.error_unknown_scenario COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
+  "no_such_scenario\\.toml" -- $<TARGET_FILE:gnclab> station --sitl tests/no_such_scenario.toml -o "${out}/missing")
+add_test(NAME station.usage_bad_rate COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 2
+  "--rate '0': give a number > 0" -- $<TARGET_FILE:gnclab> station --sitl scenarios/demo/hover_waypoints.toml --rate 0)
+add_test(NAME station.error_bad_listen_address COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
+  "--listen 'nowhere' is not an IP address" -- $<TARGET_FILE:gnclab> station --sitl scenarios/demo/hover_waypoints.toml
+  --image "${image}" --listen nowhere -o "${out}/listen")
+set_tests_properties(station.help station.error_unknown_scenario station.usage_bad_rate station.error_bad_listen_address
+  PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")

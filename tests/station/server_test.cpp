@@ -1,0 +1,184 @@
+// The station's server over real loopback sockets (Boost.Beast's own client): the page and the
+// WebSocket with the token and the station's Origin; 403 otherwise; one page controls; what a
+// page sends is checked and bounded.
+#include <doctest/doctest.h>
+
+#include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <optional>
+
+#include "station/hub.hpp"
+#include "station/server.hpp"
+
+using namespace gnc::station;
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+using tcp = asio::ip::tcp;
+using nlohmann::json;
+
+namespace {
+
+const std::string token = "00112233445566778899aabbccddeeff";
+
+BoardInfo info() {
+  BoardInfo i;
+  i.board = "sitl";
+  i.scenario = "server test";
+  i.plugins = {{0, "guidance", "guidance", "gnclab.waypoint"}, {1, "controller", "controller", "gnclab.pid"}};
+  i.channels = {{"time_s", "s"}, {"truth.z", "m"}};
+  return i;
+}
+
+struct Fixture {
+  Hub hub{info(), 64};
+  Server server{hub, "127.0.0.1", 0, token};
+  asio::io_context io;
+  std::string host() const { return "127.0.0.1:" + std::to_string(server.port()); }
+
+  http::response<http::string_body> get(const std::string& target, std::optional<std::string> origin = {},
+                                        std::optional<std::string> host_header = {}) {
+    tcp::socket socket(io);
+    socket.connect({asio::ip::make_address("127.0.0.1"), server.port()});
+    http::request<http::empty_body> request(http::verb::get, target, 11);
+    request.set(http::field::host, host_header.value_or(host()));
+    if (origin) request.set(http::field::origin, *origin);
+    http::write(socket, request);
+    beast::flat_buffer buffer;
+    http::response<http::string_body> response;
+    http::read(socket, buffer, response);
+    return response;
+  }
+
+  // A page's WebSocket; throws when the upgrade is refused.
+  std::unique_ptr<websocket::stream<tcp::socket>> page(const std::string& origin) {
+    auto ws = std::make_unique<websocket::stream<tcp::socket>>(io);
+    ws->next_layer().connect({asio::ip::make_address("127.0.0.1"), server.port()});
+    ws->set_option(websocket::stream_base::decorator(
+        [origin](websocket::request_type& r) { r.set(http::field::origin, origin); }));
+    ws->handshake(host(), "/ws?token=" + token);
+    return ws;
+  }
+  std::string origin() const { return "http://" + host(); }
+};
+
+json receive(websocket::stream<tcp::socket>& ws) {
+  beast::flat_buffer buffer;
+  ws.read(buffer);
+  return json::parse(beast::buffers_to_string(buffer.data()));
+}
+
+// The next message of `type`, skipping the periodic updates.
+json receive(websocket::stream<tcp::socket>& ws, const std::string& type) {
+  for (int i = 0; i < 1000; ++i) {
+    json m = receive(ws);
+    if (m["type"] == type) return m;
+  }
+  FAIL("no '" << type << "' message in 1000");
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("the page is served with the token, inlined, and never to be framed") {
+  Fixture f;
+  const auto r = f.get("/?token=" + token);
+  CHECK(r.result() == http::status::ok);
+  CHECK(r.body().find("EMERGENCY STOP") != std::string::npos);
+  CHECK(r.body().find("uPlot") != std::string::npos);
+  CHECK(r.body().find("<script src") == std::string::npos);  // nothing fetched: works offline
+  CHECK(r[http::field::content_type] == "text/html; charset=utf-8");
+  CHECK(std::string(r["X-Frame-Options"]) == "DENY");
+}
+
+TEST_CASE("without the token, with a wrong one, another Origin or another Host: 403 saying why") {
+  Fixture f;
+  auto r = f.get("/");
+  CHECK(r.result() == http::status::forbidden);
+  CHECK(r.body().find("no token") != std::string::npos);
+  r = f.get("/?token=ffffffffffffffffffffffffffffffff");
+  CHECK(r.result() == http::status::forbidden);
+  CHECK(r.body().find("wrong token") != std::string::npos);
+  r = f.get("/?token=" + token, "http://evil.example");
+  CHECK(r.result() == http::status::forbidden);
+  CHECK(r.body().find("Origin") != std::string::npos);
+  r = f.get("/?token=" + token, std::nullopt, "rebound.example:80");
+  CHECK(r.result() == http::status::forbidden);
+  CHECK(f.get("/other?token=" + token).result() == http::status::not_found);
+}
+
+TEST_CASE("a WebSocket from another Origin is refused") {
+  Fixture f;
+  CHECK_THROWS(f.page("http://evil.example"));
+  CHECK_NOTHROW(f.page(f.origin()));
+}
+
+TEST_CASE("the first page controls, the second watches and cannot start, both can stop") {
+  Fixture f;
+  auto first = f.page(f.origin());
+  const json hello1 = receive(*first, "hello");
+  CHECK(hello1["control"] == true);
+  CHECK(hello1["plugins"].size() == 2);
+  auto second = f.page(f.origin());
+  CHECK(receive(*second, "hello")["control"] == false);
+
+  second->write(asio::buffer(std::string(R"({"type":"start"})")));
+  CHECK(receive(*second, "error")["text"].get<std::string>().find("read-only") != std::string::npos);
+  CHECK(!f.hub.take_commands().start);
+
+  first->write(asio::buffer(std::string(R"({"type":"start"})")));
+  second->write(asio::buffer(std::string(R"({"type":"stop"})")));
+  // Both arrive (each on the server's thread); wait for them in the hub.
+  Hub::Commands c;
+  for (int i = 0; i < 200 && !(c.start && c.stop); ++i) {
+    f.hub.wait_for_command(Hub::Clock::now() + std::chrono::milliseconds(50));
+    const Hub::Commands got = f.hub.take_commands();
+    c.start = c.start || got.start;
+    c.stop = c.stop || got.stop;
+  }
+  CHECK(c.start);
+  CHECK(c.stop);
+
+  first->close(websocket::close_code::normal);
+  CHECK(receive(*second, "role")["control"] == true);  // the watcher takes over
+}
+
+TEST_CASE("samples published by the flight arrive in the page's updates") {
+  Fixture f;
+  auto page = f.page(f.origin());
+  receive(*page, "hello");
+  for (int i = 0; i < 10; ++i) {
+    const double row[2] = {i * 0.01, -1.0 - i};
+    f.hub.publish(row);
+  }
+  std::size_t rows = 0;
+  for (int i = 0; i < 100 && rows < 10; ++i) {
+    const json u = receive(*page, "update");
+    for (const json& r : u["rows"]) {
+      CHECK(r[1].get<double>() == doctest::Approx(-1.0 - r[0].get<double>() * 100));
+      ++rows;
+    }
+  }
+  CHECK(rows == 10);
+}
+
+TEST_CASE("garbage and oversized messages from a page never reach the flight") {
+  Fixture f;
+  auto page = f.page(f.origin());
+  receive(*page, "hello");
+  page->write(asio::buffer(std::string("{not json")));
+  CHECK(receive(*page, "error")["text"].get<std::string>().find("unknown message") != std::string::npos);
+  page->write(asio::buffer(std::string(R"({"type":["stop"]})")));
+  receive(*page, "error");
+  CHECK(!f.hub.take_commands().stop);
+  // Beyond max_page_message_bytes: the server closes that page, and serves the next.
+  page->write(asio::buffer(std::string(Server::max_page_message_bytes + 1, 'x')));
+  beast::flat_buffer buffer;
+  beast::error_code ec;
+  for (int i = 0; i < 1000 && !ec; ++i) page->read(buffer, ec), buffer.clear();
+  CHECK(ec);
+  CHECK(f.get("/?token=" + token).result() == http::status::ok);
+}
