@@ -80,6 +80,7 @@ std::unique_ptr<station::StationBoard> start_board_ignoring_ctrl_c(
 }
 
 int station_main(const StationArgs& a) {
+  station::check_listen_address(a.listen);
   plugins::Registry registry = default_registry();
   const OneRun one = select_run(a.scenario, a.variant, a.seed, registry);
   print_scenario_warnings(one.scenario);

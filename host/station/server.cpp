@@ -1,5 +1,6 @@
 #include "station/server.hpp"
 
+#include <utility>  // before Boost 1.74's asio/awaitable.hpp, which needs std::exchange
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -280,13 +281,19 @@ void Server::State::closed() {
     if (auto next = pages.front().lock()) next->promoted();
 }
 
-Server::Server(Hub& hub, const std::string& address, uint16_t port, std::string token)
-    : state_(std::make_unique<State>(hub, std::move(token))) {
+void check_listen_address(const std::string& address) {
   beast::error_code ec;
-  const asio::ip::address ip = asio::ip::make_address(address, ec);
+  asio::ip::make_address(address, ec);
   if (ec)
     throw Error(fmt::format("--listen '{}' is not an IP address (e.g. 127.0.0.1, or 0.0.0.0 for "
                             "every interface)", address));
+}
+
+Server::Server(Hub& hub, const std::string& address, uint16_t port, std::string token)
+    : state_(std::make_unique<State>(hub, std::move(token))) {
+  check_listen_address(address);
+  beast::error_code ec;
+  const asio::ip::address ip = asio::ip::make_address(address, ec);
   const tcp::endpoint endpoint(ip, port);
   state_->acceptor.open(endpoint.protocol(), ec);
   if (!ec) state_->acceptor.set_option(asio::socket_base::reuse_address(true), ec);

@@ -15,6 +15,10 @@
 
 namespace gnc::station {
 
+// Throws gnc::Error unless `address` is an IP address to listen on (checked before a flight
+// starts, so a typo costs no image build).
+void check_listen_address(const std::string& address);
+
 class Server {
  public:
   // Binds `address`:`port` (port 0: a free one) and starts serving on its own thread. Throws

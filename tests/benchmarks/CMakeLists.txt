@@ -32,3 +32,11 @@ target_compile_definitions(bench_firmware PRIVATE GNCLAB_SOURCE_DIR="${PROJECT_S
   GNCLAB_BUILTIN_PLUGIN_DIR="${GNCLAB_BUILTIN_PLUGIN_DIR}" GNCLAB_BENCH_PLUGIN_DIR="${bench_plugins}")
 add_dependencies(bench_firmware gnc_guidance gnc_controllers gnc_estimators gnc_lqr example_hover_pd_c
   example_height_ab)
+
+# The ground station's telemetry throughput (link frames/s and bytes/s with a page attached) and
+# its emergency stop's latency in SITL; run on demand: build/bin/bench_station [--repeat N].
+add_executable(bench_station bench_station.cpp)
+target_link_libraries(bench_station PRIVATE gnclab_station fmt::fmt)
+target_compile_definitions(bench_station PRIVATE GNCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GNCLAB_BUILTIN_PLUGIN_DIR="${GNCLAB_BUILTIN_PLUGIN_DIR}")
+add_dependencies(bench_station gnc_guidance gnc_controllers gnc_estimators)

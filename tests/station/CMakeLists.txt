@@ -26,6 +26,6 @@ add_test(NAME station.usage_bad_rate COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/ex
   "--rate '0': give a number > 0" -- $<TARGET_FILE:gnclab> station --sitl scenarios/demo/hover_waypoints.toml --rate 0)
 add_test(NAME station.error_bad_listen_address COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
   "--listen 'nowhere' is not an IP address" -- $<TARGET_FILE:gnclab> station --sitl scenarios/demo/hover_waypoints.toml
-  --image "${image}" --listen nowhere -o "${out}/listen")
+  --listen nowhere -o "${out}/listen")
 set_tests_properties(station.help station.error_unknown_scenario station.usage_bad_rate station.error_bad_listen_address
   PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")

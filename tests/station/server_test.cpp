@@ -3,6 +3,7 @@
 // page sends is checked and bounded.
 #include <doctest/doctest.h>
 
+#include <utility>  // before Boost 1.74's asio/awaitable.hpp, which needs std::exchange
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
