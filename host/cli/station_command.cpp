@@ -43,7 +43,8 @@ stop).
 Writes DIR/log.ulg, DIR/metrics.json and DIR/board.log as gnclab firmware sitl does, and
 DIR/station.json (the start and stop ticks); default DIR: out/<scenario>-station.
 Exit codes: 0 success, 1 bad input or a failed build, 2 bad command line, 3 the flight ended
-early (a crash after an emergency stop in the air included), 130 Ctrl-C during the flight.)";
+early (a crash after an emergency stop in the air included), 130 Ctrl-C during the flight
+(143 SIGTERM, which also sends the stop).)";
 
 namespace {
 
@@ -148,7 +149,7 @@ int station_main(const StationArgs& a) {
     while (!interrupted()) std::this_thread::sleep_for(50ms);
     board->stop_now("Ctrl-C");
   }
-  if (stopped_by_ctrl_c) return 130;
+  if (stopped_by_ctrl_c) return 128 + interrupts->signal();  // 130 for Ctrl-C, 143 for SIGTERM
   if (result.status != run::RunStatus::completed) {
     fmt::print(stderr, "gnclab: the flight ended early: {}\n", result.message);
     return exit_codes::run_stopped;

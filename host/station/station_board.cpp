@@ -1,6 +1,7 @@
 #include "station/station_board.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
 
@@ -212,6 +213,9 @@ class SitlStation final : public StationBoard {
   // Lockstep: simulated time stands still until start (or stop, or Ctrl-C).
   void hold_for_start(const flight::TickInput& in) {
     hub_->update([](LiveState& live, LinkCounters&) { live.held = true; });
+    // On the terminal too: the one who started the station sees why nothing moves.
+    fmt::print("calibrated at t = {:.2f} s (tick {}): holding for start on the page\n", in.time_s, in.tick);
+    std::fflush(stdout);
     while (!start_sent_ && !stop_requested_) {
       hub_->wait_for_command(Clock::now() + interrupt_poll);
       handle_commands(in.tick);

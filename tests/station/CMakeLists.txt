@@ -13,10 +13,13 @@ add_test(NAME station.recording_equals_firmware_sitl
   COMMAND sh "${here}/station_equals_sitl.sh" $<TARGET_FILE:gnclab> "${image}" "${out}/equals")
 add_test(NAME station.page_starts_plots_and_stops_in_headless_chromium
   COMMAND bash "${here}/browser_check.sh" $<TARGET_FILE:gnclab> "${image}" "${out}/browser")
+add_test(NAME station.ctrl_c_sends_the_emergency_stop
+  COMMAND python3 "${here}/ctrl_c.py" $<TARGET_FILE:gnclab> "${image}" "${out}/ctrl_c")
 set_tests_properties(station.recording_equals_firmware_sitl station.page_starts_plots_and_stops_in_headless_chromium
-  PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" ENVIRONMENT "GNC_PLUGIN_PATH=" TIMEOUT 300
+  station.ctrl_c_sends_the_emergency_stop PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" ENVIRONMENT "GNC_PLUGIN_PATH=" TIMEOUT 300
   RESOURCE_LOCK firmware_demo_sitl)
-set_tests_properties(station.recording_equals_firmware_sitl PROPERTIES LABELS firmware)
+set_tests_properties(station.recording_equals_firmware_sitl station.ctrl_c_sends_the_emergency_stop
+  PROPERTIES LABELS firmware)
 set_tests_properties(station.page_starts_plots_and_stops_in_headless_chromium PROPERTIES LABELS browser)
 add_test(NAME station.help COMMAND gnclab station --help)
 set_tests_properties(station.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab station .*--sitl SCENARIO")

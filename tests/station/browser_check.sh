@@ -18,7 +18,8 @@ with_image=()
 "$gnclab" station --sitl scenarios/demo/hover_waypoints.toml "${with_image[@]}" -o "$out/run" --rate 2 \
   --duration 40 --exit-when-done >"$out/station.txt" 2>&1 &
 station=$!
-trap 'kill -INT $station 2>/dev/null || true' EXIT
+# (A script's background job ignores SIGINT: SIGTERM asks the station to stop the same way.)
+trap 'kill -TERM $station 2>/dev/null || true' EXIT
 url=""
 for _ in $(seq 1200); do  # a first image build may take a few minutes
   url=$(grep -o "http://127.0.0.1:[0-9]*/?token=[0-9a-f]*" "$out/station.txt" || true)
