@@ -154,6 +154,8 @@ class PageSession : public std::enable_shared_from_this<PageSession> {
   }
 
   void queue(std::string message) {
+    // A page that sends without reading gets no more than a few replies queued.
+    if (pending_.size() >= max_pending) return;
     pending_.push_back(std::move(message));
     if (!writing_) write();
   }
@@ -175,6 +177,7 @@ class PageSession : public std::enable_shared_from_this<PageSession> {
     timer_.cancel();
   }
 
+  static constexpr std::size_t max_pending = 16;
   websocket::stream<beast::tcp_stream> ws_;
   Server::State& server_;
   asio::steady_timer timer_;

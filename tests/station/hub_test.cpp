@@ -21,7 +21,7 @@ BoardInfo two_channels() {
 }
 }  // namespace
 
-TEST_CASE("a stop from a page reaches the flight loop once, with its source") {
+TEST_CASE("station: a stop from a page reaches the flight loop once, with its source") {
   Hub hub(two_channels(), 16);
   hub.request_stop("page");
   hub.request_stop("Ctrl-C");  // the first source is kept
@@ -32,7 +32,7 @@ TEST_CASE("a stop from a page reaches the flight loop once, with its source") {
   CHECK(!hub.take_commands().stop);
 }
 
-TEST_CASE("a waiting flight loop wakes for a command from another thread") {
+TEST_CASE("station: a waiting flight loop wakes for a command from another thread") {
   Hub hub(two_channels(), 16);
   std::thread page([&] { hub.request_start(); });
   // Generous: the wait returns on the command, long before this.
@@ -41,7 +41,7 @@ TEST_CASE("a waiting flight loop wakes for a command from another thread") {
   CHECK(hub.take_commands().start);
 }
 
-TEST_CASE("the hello names the board's plugins and channels, the image id in hex") {
+TEST_CASE("station: the hello names the board's plugins and channels, the image id in hex") {
   const nlohmann::json h = Hub(two_channels(), 16).hello_json();
   CHECK(h["image_id"] == "00000abc");
   CHECK(h["plugins"][0]["id"] == "gnclab.hold");
@@ -49,7 +49,7 @@ TEST_CASE("the hello names the board's plugins and channels, the image id in hex
   CHECK(h["start_at_tick"].is_null());
 }
 
-TEST_CASE("the hub keeps the latest texts only") {
+TEST_CASE("station: the hub keeps the latest texts only") {
   Hub hub(two_channels(), 16);
   for (std::size_t i = 0; i < Hub::kept_texts + 10; ++i) hub.add_text("info", "board", std::to_string(i), 0);
   nlohmann::json texts = nlohmann::json::array();
@@ -58,7 +58,7 @@ TEST_CASE("the hub keeps the latest texts only") {
   CHECK(texts[0]["text"] == "10");
 }
 
-TEST_CASE("the status counts frames per second between two calls") {
+TEST_CASE("station: the status counts frames per second between two calls") {
   Hub hub(two_channels(), 16);
   Hub::RateMemo memo;
   hub.status_json(memo, 0);

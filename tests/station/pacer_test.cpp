@@ -6,7 +6,7 @@
 using gnc::station::Pacer;
 using namespace std::chrono_literals;
 
-TEST_CASE("real time: one simulated second is due one wall second after the first tick") {
+TEST_CASE("station: real time: one simulated second is due one wall second after the first tick") {
   Pacer pacer(1);
   const Pacer::Clock::time_point t0{};
   CHECK(pacer.due(5.0, t0 + 1h) == t0 + 1h);  // the first call anchors
@@ -14,14 +14,14 @@ TEST_CASE("real time: one simulated second is due one wall second after the firs
   CHECK(pacer.due(5.5, t0 + 1h) == t0 + 1h + 500ms);
 }
 
-TEST_CASE("a rate of 10 flies ten simulated seconds per wall second") {
+TEST_CASE("station: a rate of 10 flies ten simulated seconds per wall second") {
   Pacer pacer(10);
   const Pacer::Clock::time_point t0 = Pacer::Clock::time_point{} + 1h;
   pacer.due(0.0, t0);
   CHECK(pacer.due(10.0, t0) == t0 + 1s);
 }
 
-TEST_CASE("after a hold, the flight resumes from the wall time it was released") {
+TEST_CASE("station: after a hold, the flight resumes from the wall time it was released") {
   Pacer pacer(1);
   const Pacer::Clock::time_point t0 = Pacer::Clock::time_point{} + 1h;
   pacer.due(0.0, t0);
@@ -30,7 +30,7 @@ TEST_CASE("after a hold, the flight resumes from the wall time it was released")
   CHECK(pacer.late() == 0);
 }
 
-TEST_CASE("far behind, it re-anchors rather than racing, and counts it") {
+TEST_CASE("station: far behind, it re-anchors rather than racing, and counts it") {
   Pacer pacer(1);
   const Pacer::Clock::time_point t0 = Pacer::Clock::time_point{} + 1h;
   pacer.due(0.0, t0);
@@ -40,7 +40,7 @@ TEST_CASE("far behind, it re-anchors rather than racing, and counts it") {
   CHECK(pacer.due(2.0, late) == late + 1s);
 }
 
-TEST_CASE("a rate must be positive") {
+TEST_CASE("station: a rate must be positive") {
   CHECK_THROWS(Pacer(0));
   CHECK_THROWS(Pacer(-1));
 }

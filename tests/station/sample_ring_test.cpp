@@ -13,7 +13,7 @@ void push(SampleRing& ring, double first) {
 }
 }  // namespace
 
-TEST_CASE("a reader gets every row from where it is, in order") {
+TEST_CASE("station: a reader gets every row from where it is, in order") {
   SampleRing ring(2, 4);
   for (int i = 0; i < 3; ++i) push(ring, i);
   std::vector<double> out;
@@ -26,7 +26,7 @@ TEST_CASE("a reader gets every row from where it is, in order") {
   CHECK(ring.read(3, 100, out).rows == 0);
 }
 
-TEST_CASE("a reader behind the ring's capacity loses the oldest rows, counted") {
+TEST_CASE("station: a reader behind the ring's capacity loses the oldest rows, counted") {
   SampleRing ring(2, 4);
   for (int i = 0; i < 10; ++i) push(ring, i);  // rows 6..9 held
   std::vector<double> out;
@@ -37,7 +37,7 @@ TEST_CASE("a reader behind the ring's capacity loses the oldest rows, counted") 
   CHECK(out[6] == 9);
 }
 
-TEST_CASE("a batch holds at most max_rows, the newest") {
+TEST_CASE("station: a batch holds at most max_rows, the newest") {
   SampleRing ring(2, 100);
   for (int i = 0; i < 50; ++i) push(ring, i);
   std::vector<double> out;
@@ -47,7 +47,7 @@ TEST_CASE("a batch holds at most max_rows, the newest") {
   CHECK(out.front() == 40);
 }
 
-TEST_CASE("a ring needs a width and a capacity") {
+TEST_CASE("station: a ring needs a width and a capacity") {
   CHECK_THROWS(SampleRing(0, 4));
   CHECK_THROWS(SampleRing(2, 0));
 }

@@ -84,7 +84,7 @@ json receive(websocket::stream<tcp::socket>& ws, const std::string& type) {
 
 }  // namespace
 
-TEST_CASE("the page is served with the token, inlined, and never to be framed") {
+TEST_CASE("station: the page is served with the token, inlined, and never to be framed") {
   Fixture f;
   const auto r = f.get("/?token=" + token);
   CHECK(r.result() == http::status::ok);
@@ -95,7 +95,7 @@ TEST_CASE("the page is served with the token, inlined, and never to be framed") 
   CHECK(std::string(r["X-Frame-Options"]) == "DENY");
 }
 
-TEST_CASE("without the token, with a wrong one, another Origin or another Host: 403 saying why") {
+TEST_CASE("station: without the token, with a wrong one, another Origin or another Host: 403 saying why") {
   Fixture f;
   auto r = f.get("/");
   CHECK(r.result() == http::status::forbidden);
@@ -111,13 +111,13 @@ TEST_CASE("without the token, with a wrong one, another Origin or another Host: 
   CHECK(f.get("/other?token=" + token).result() == http::status::not_found);
 }
 
-TEST_CASE("a WebSocket from another Origin is refused") {
+TEST_CASE("station: a WebSocket from another Origin is refused") {
   Fixture f;
   CHECK_THROWS(f.page("http://evil.example"));
   CHECK_NOTHROW(f.page(f.origin()));
 }
 
-TEST_CASE("the first page controls, the second watches and cannot start, both can stop") {
+TEST_CASE("station: the first page controls, the second watches and cannot start, both can stop") {
   Fixture f;
   auto first = f.page(f.origin());
   const json hello1 = receive(*first, "hello");
@@ -147,7 +147,7 @@ TEST_CASE("the first page controls, the second watches and cannot start, both ca
   CHECK(receive(*second, "role")["control"] == true);  // the watcher takes over
 }
 
-TEST_CASE("samples published by the flight arrive in the page's updates") {
+TEST_CASE("station: samples published by the flight arrive in the page's updates") {
   Fixture f;
   auto page = f.page(f.origin());
   receive(*page, "hello");
@@ -166,7 +166,7 @@ TEST_CASE("samples published by the flight arrive in the page's updates") {
   CHECK(rows == 10);
 }
 
-TEST_CASE("garbage and oversized messages from a page never reach the flight") {
+TEST_CASE("station: garbage and oversized messages from a page never reach the flight") {
   Fixture f;
   auto page = f.page(f.origin());
   receive(*page, "hello");
@@ -182,4 +182,27 @@ TEST_CASE("garbage and oversized messages from a page never reach the flight") {
   for (int i = 0; i < 1000 && !ec; ++i) page->read(buffer, ec), buffer.clear();
   CHECK(ec);
   CHECK(f.get("/?token=" + token).result() == http::status::ok);
+}
+
+TEST_CASE("station: a page that stops reading loses rows, counted, and never holds up the flight's publishing") {
+  Fixture f;  // a ring of 64 rows
+  auto page = f.page(f.origin());
+  receive(*page, "hello");
+  // The page reads nothing while the flight publishes far more than the ring holds: publish()
+  // only copies into the ring, so this loop finishes whatever the page does.
+  const int published = 20000;
+  for (int i = 0; i < published; ++i) {
+    const double row[2] = {i * 0.001, double(i)};
+    f.hub.publish(row);
+  }
+  double newest = -1;
+  uint64_t dropped = 0, received = 0;
+  for (int i = 0; i < 1000 && newest < published - 1; ++i) {
+    const json u = receive(*page, "update");
+    dropped = u["status"]["link"]["points_dropped"].get<uint64_t>();
+    for (const json& r : u["rows"]) newest = r[1].get<double>(), ++received;
+  }
+  CHECK(newest == published - 1);  // the page is back at the present
+  CHECK(received <= 64);           // no more than the ring held
+  CHECK(dropped == published - received);
 }
