@@ -111,7 +111,9 @@ class SitlStation final : public StationBoard {
     if (options_.start_at_tick && !start_sent_ && !stop_requested_ && in.tick >= *options_.start_at_tick)
       send_start(in.tick);
     pace(in);
-    if (stop_requested_ && !events_.stop_acknowledged) send_stop(in.tick);  // again, until acknowledged
+    // Again before each later tick until the board acknowledges it (its ack comes back with the
+    // tick's motor frame).
+    if (stop_requested_ && !events_.stop_acknowledged && last_stop_send_tick_ != in.tick) send_stop(in.tick);
 
     link::SensorFrame frame;
     frame.tick = in.tick;
@@ -197,6 +199,7 @@ class SitlStation final : public StationBoard {
 
   void send_stop(uint32_t tick) {
     send(link::Stop{});
+    last_stop_send_tick_ = tick;
     if (!events_.stop_sends++) {
       events_.stop_sent_before_tick = tick;
       events_.stop_sent_at_s = last_time_s_;
@@ -446,6 +449,7 @@ class SitlStation final : public StationBoard {
   std::vector<PluginMessage> station_messages_;
   StationEvents events_;
   bool start_sent_ = false, stop_requested_ = false;
+  std::optional<uint32_t> last_stop_send_tick_;
   Clock::time_point start_sent_at_{}, stop_sent_at_{};
   double round_trip_ms_ = -1;
   flight::FirmwareState last_state_ = flight::FirmwareState::boot;

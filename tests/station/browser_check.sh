@@ -36,7 +36,8 @@ trap - EXIT
 # ground when it was low.
 [ $code -eq 0 ] || [ $code -eq 3 ] || fail "gnclab station exited with $code"
 "$gnclab" log export "$out/run" --csv -o "$out/run/csv" >/dev/null || fail "log export"
-python3 "$here/check_stop.py" "$out/run/station.json" "$out/run/csv/log_command_0.csv" || fail "the stop (above)"
+python3 "$here/check_stop.py" "$out/run/station.json" "$out/run/csv/log_command_0.csv" "$out/run/csv/log_motors_0.csv" ||
+  fail "the stop (above)"
 "$gnclab" report "$out/run" >/dev/null || fail "gnclab report of the station's run"
 head -c 8 "$out/station.png" | grep -q PNG || fail "no screenshot $out/station.png"
 echo "ok: the station's page in headless chromium: 403s, hello, live plot, start, read-only tab, stop; screenshot $out/station.png"
