@@ -296,6 +296,10 @@ class SitlStation final : public StationBoard {
       const link::Frame* f = nullptr;
       if (drain(&f)) return *f;
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+      if (left <= 0ms && reader_.other_version())
+        throw Error(fmt::format("the board speaks link protocol version {}, this gnclab {}: rebuild the image "
+                                "with this gnclab (gnclab firmware build)", reader_.other_version(),
+                                link::protocol_version));
       if (left <= 0ms)
         throw Error(fmt::format("the board sent no {} within {} s; see {}", waiting_for,
                                 timeout.count() / 1000, process_->log().string()));
