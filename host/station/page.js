@@ -118,6 +118,7 @@
     for (const [i, p] of picked) {
       p.plot.setData([xs, view.map(r => r[i])]);
       p.div.dataset.points = String(xs.length);
+      p.div.dataset.last = String(xs[xs.length - 1]);  // the newest time drawn
     }
   }
 

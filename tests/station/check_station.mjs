@@ -3,7 +3,7 @@
 // uses it: the page without the token or from another origin is refused (403); the hello shows
 // the board's plugins; a channel picked is plotted live; the start button (after its
 // confirmation) flies; a second tab is read-only; the escape key sends the emergency stop and
-// the board acknowledges it. Saves OUT_DIR/station.png during the flight.
+// the board acknowledges it; pause freezes the plot. Saves OUT_DIR/station.png during the flight.
 import http from "node:http";
 import path from "node:path";
 import {createRequire} from "node:module";
@@ -105,6 +105,17 @@ try {
     document.querySelector('.plot[data-channel="truth.z"]').dataset.points);
   await page.screenshot({path: path.join(out, "station.png")});
   console.log(`flying since t = ${t0.toFixed(2)} s; truth.z plot holds ${z} points; screenshot station.png`);
+
+  // Pause freezes the plot while points keep arriving; resume draws them.
+  const drawn = () => page.evaluate(() => Number(document.querySelector('.plot[data-channel="truth.z"]').dataset.last));
+  const received = () => page.evaluate(() => window.station.points["truth.z"]);
+  await page.click("#pause");
+  const frozen = await drawn(), before = await received();
+  await wait("points while paused", n => window.station.points["truth.z"] > n + 50, before);
+  if ((await drawn()) !== frozen) fail("the plot moved while paused");
+  await page.click("#pause");
+  await wait("the plot drawn again", t => Number(document.querySelector('.plot[data-channel="truth.z"]').dataset.last) > t, frozen);
+  console.log(`pause: the plot held at t = ${frozen.toFixed(3)} s while ${(await received()) - before} points arrived; resumed`);
 
   await page.keyboard.press("Escape");
   await wait("the stop acknowledged", () => window.station.status.stop_acknowledged);
