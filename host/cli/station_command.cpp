@@ -26,7 +26,7 @@ namespace gnc::cli {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-constexpr const char* station_footer = R"(Builds the SITL image of SCENARIO into DIR/image (or flies the one --image names), starts
+constexpr const char* station_footer = R"(Builds the SITL (--sitl) or qemu-an386 (--pil) image of SCENARIO into DIR/image (or flies the one --image names), starts
 it and serves a page at the printed URL: link health, the board's hello, live plots of any
 telemetry field or plugin signal, start (with a confirmation) and an EMERGENCY STOP (no
 confirmation; also the space or escape key). The flight runs in lockstep with the simulator,
@@ -50,6 +50,7 @@ namespace {
 
 struct StationArgs {
   fs::path scenario, output;
+  firmware::Board board = firmware::Board::sitl;
   std::optional<std::string> variant;
   std::optional<uint64_t> seed;
   std::optional<double> duration_s;
@@ -61,7 +62,7 @@ struct StationArgs {
   bool exit_when_done = false;
 };
 
-// The SITL board inherits an ignored SIGINT: Ctrl-C on the terminal reaches the whole process
+// The board (the SITL program or QEMU) inherits an ignored SIGINT: Ctrl-C on the terminal reaches the whole process
 // group, and the board must live to receive the emergency stop.
 std::unique_ptr<station::StationBoard> start_board_ignoring_ctrl_c(
     const scenario::Scenario& sc, const firmware::BuiltImage& image, const fs::path& out,
@@ -98,13 +99,14 @@ int station_main(const StationArgs& a) {
   fs::remove(out / "metrics.json", ec);
   fs::remove(out / "station.json", ec);
   write_text_file(out / "scenario.toml", sc.text);
+  const char* board_name = firmware::board_name(a.board);
   const firmware::BuiltImage image = [&] {
-    if (a.image) return firmware::prebuilt_image(sc, firmware::Board::sitl, *a.image);
-    // As gnclab firmware sitl: a first build takes a minute on a small machine, so say so.
-    fmt::print("building the sitl image in {} (its log: {}) ...\n", (out / "image").string(),
-               (out / "image" / "build-sitl.log").string());
+    if (a.image) return firmware::prebuilt_image(sc, a.board, *a.image);
+    // As gnclab firmware sitl|pil: a first build takes a while on a small machine, so say so.
+    fmt::print("building the {} image in {} (its log: {}) ...\n", board_name, (out / "image").string(),
+               (out / "image" / fmt::format("build-{}.log", board_name)).string());
     std::fflush(stdout);
-    return firmware::build_image(sc, firmware::Board::sitl, out / "image");
+    return firmware::build_image(sc, a.board, out / "image");
   }();
 
   std::unique_ptr<compare::InterruptRequests> interrupts;
@@ -117,7 +119,7 @@ int station_main(const StationArgs& a) {
   const run::RunLogFiles logs(sc, out, sc.output.log, one.variant);
 
   station::Server server(board->hub(), a.listen, a.port, station::random_token());
-  fmt::print("gnclab station: {} on the sitl board ({} plugins), rate {}x; open\n  {}\n", sc.name,
+  fmt::print("gnclab station: {} on the {} board ({} plugins), rate {}x; open\n  {}\n", sc.name, board_name,
              board->hub().info().plugins.size(), a.rate, server.url());
   if (!a.start_at_tick) fmt::print("the flight waits for start on the page after calibration; Ctrl-C sends the emergency stop\n");
   std::fflush(stdout);
@@ -136,7 +138,7 @@ int station_main(const StationArgs& a) {
     live.ended = true;
     live.end_summary = summary;
   });
-  write_metrics_json(out / "metrics.json", sc, result, "sitl");
+  write_metrics_json(out / "metrics.json", sc, result, a.board == firmware::Board::sitl ? "sitl" : "pil");
   station::write_events_file(out / "station.json", events, board->hub().live(), board->hub().info());
   fmt::print("{} (station): {}\n", sc.name, summary);
   for (const std::string& w : board->warnings()) fmt::print(stderr, "gnclab: warning: {}\n", w);
@@ -162,9 +164,14 @@ int station_main(const StationArgs& a) {
 Action add_station_command(CLI::App& gnclab) {
   CLI::App* cmd = gnclab.add_subcommand("station", "ground station in the browser: live telemetry, start, emergency stop, recording");
   auto a = std::make_shared<StationArgs>();
-  cmd->add_option("--sitl", a->scenario, "fly SCENARIO's SITL image in the simulator's loop (the only board so far)")
-      ->type_name("SCENARIO")
-      ->required();
+  CLI::Option* sitl = cmd->add_option("--sitl", a->scenario, "fly SCENARIO's SITL image in the simulator's loop")
+                          ->type_name("SCENARIO");
+  auto pil_scenario = std::make_shared<fs::path>();
+  CLI::Option* pil = cmd->add_option("--pil", *pil_scenario,
+                                     "fly SCENARIO's qemu-an386 image under QEMU in the simulator's loop (processor "
+                                     "in the loop: the Cortex-M4F code; QEMU carries about 80 ticks a second)")
+                         ->type_name("SCENARIO")
+                         ->excludes(sitl);
   cmd->add_option("-o,--output", a->output, "output folder")->type_name("DIR");
   cmd->add_option("--variant", a->variant, "a [[variant]] of a compare file, as gnclab run takes it")->type_name("NAME");
   cmd->add_option("--seed", a->seed, "that seed's run, its dispersion draw included (default: the first)")
@@ -173,7 +180,7 @@ Action add_station_command(CLI::App& gnclab) {
   cmd->add_option("--duration", a->duration_s, "fly only the first S seconds")
       ->type_name("S")
       ->check(seconds_up_to(scenario::max_duration_s));
-  cmd->add_option("--image", a->image, "fly the SITL image built before in IMAGE_DIR (gnclab firmware build -o IMAGE_DIR)")
+  cmd->add_option("--image", a->image, "fly the image built before in IMAGE_DIR (gnclab firmware build -o IMAGE_DIR)")
       ->type_name("IMAGE_DIR");
   cmd->add_option("--rate", a->rate, "simulated seconds per wall second (default 1: real time)")
       ->type_name("R")
@@ -198,7 +205,14 @@ Action add_station_command(CLI::App& gnclab) {
       ->check(CLI::Range(uint32_t(0), uint32_t(1) << 31));
   cmd->add_flag("--exit-when-done", a->exit_when_done, "exit when the flight ends instead of serving the page until Ctrl-C");
   cmd->footer(station_footer);
-  return [a] { return station_main(*a); };
+  return [a, sitl, pil, pil_scenario] {
+    if (!*sitl && !*pil) throw UsageError{"give the board: --sitl SCENARIO or --pil SCENARIO"};
+    if (*pil) {
+      a->scenario = *pil_scenario;
+      a->board = firmware::Board::qemu_an386;
+    }
+    return station_main(*a);
+  };
 }
 
 }  // namespace gnc::cli

@@ -50,7 +50,7 @@ class LinkComputer final : public BoardComputer {
       : scenario_(sc),
         feedback_truth_(sc.simulation.feedback == scenario::Feedback::truth),
         calibration_s_(run::flight_config(sc).calibration_s),
-        link_(image, logs, [this](const link::Text& text) { on_text(text); }) {
+        link_(image, logs, {[this](const link::Text& text) { on_text(text); }, {}}) {
     for (const scenario::PluginChoice* c : choices()) slots_.push_back({c->plugin->descriptor, nullptr, 0, false});
     messages_.resize(slots_.size());
     last_message_.resize(slots_.size());

@@ -21,8 +21,14 @@ std::vector<std::string> qemu_command(const fs::path& elf, const fs::path& semih
           "-kernel", elf.string()};
 }
 
-BoardLink::BoardLink(const BuiltImage& image, const fs::path& logs, std::function<void(const link::Text&)> on_text)
-    : on_text_(std::move(on_text)) {
+BoardLink::BoardLink(const BuiltImage& image, const fs::path& logs, LinkHandlers handlers)
+    : handlers_(std::move(handlers)) {
+  if (!handlers_.on_text) handlers_.on_text = [](const link::Text&) {};
+  if (!handlers_.on_ack)
+    handlers_.on_ack = [](const link::Ack& ack) {
+      if (ack.status != link::ack_status::accepted)
+        throw Error(fmt::format("the board refused command 0x{:02x} (status {})", unsigned(ack.command), ack.status));
+    };
   std::error_code ec;
   fs::create_directories(logs, ec);
   const fs::path log = logs / "board.log";
@@ -37,41 +43,60 @@ BoardLink::BoardLink(const BuiltImage& image, const fs::path& logs, std::functio
   }
 }
 
-const link::Frame& BoardLink::next_frame(std::chrono::milliseconds timeout, const char* waiting_for) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  for (;;) {
-    while (at_ < got_) {
-      ++wire_bytes_;
-      if (!reader_.push(buffer_[at_++])) continue;
-      frame_wire_bytes_ = wire_bytes_;
-      wire_bytes_ = 0;
-      const link::Frame& f = reader_.frame();
+const link::Frame* BoardLink::take_buffered() {
+  while (at_ < got_) {
+    ++wire_bytes_;
+    if (!reader_.push(buffer_[at_++])) continue;
+    frame_wire_bytes_ = wire_bytes_;
+    wire_bytes_ = 0;
+    ++counts_.frames;
+    counts_.last_frame = std::chrono::steady_clock::now();
+    const link::Frame& f = reader_.frame();
+    if (f.type == link::Type::text) {
       link::Text text;
       if (link::decode(f, text)) {
         if (text.level == GNC_LOG_ERROR && !booted_) boot_error_ = text.text;
-        on_text_(text);
+        handlers_.on_text(text);
         continue;
       }
+    } else if (f.type == link::Type::ack) {
       link::Ack ack;
       if (link::decode(f, ack)) {
-        if (ack.status != link::ack_status::accepted)
-          throw Error(fmt::format("the board refused command 0x{:02x} (status {})", unsigned(ack.command),
-                                  ack.status));
+        handlers_.on_ack(ack);
         continue;
       }
-      return f;
     }
+    return &f;  // (a text or ack that does not decode is the caller's to count)
+  }
+  return nullptr;
+}
+
+const link::Frame* BoardLink::poll(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    if (const link::Frame* f = take_buffered()) return f;
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    if (left <= 0ms && reader_.other_version())
-      throw Error(fmt::format("the board speaks link protocol version {}, this gnclab {}: rebuild the image "
-                              "with this gnclab (gnclab firmware build)", reader_.other_version(),
-                              link::protocol_version));
-    if (left <= 0ms)
-      throw Error(fmt::format("the board sent no {} within {} s; see {}", waiting_for, timeout.count() / 1000,
-                              process_->log().string()));
+    if (left <= 0ms) return nullptr;
     at_ = 0;
     got_ = process_->read(buffer_, sizeof buffer_, left);
+    counts_.bytes += got_;
   }
+}
+
+const link::Frame& BoardLink::next_frame(std::chrono::milliseconds timeout, const char* waiting_for) {
+  if (const link::Frame* f = poll(timeout)) return *f;
+  if (reader_.other_version())
+    throw Error(fmt::format("the board speaks link protocol version {}, this gnclab {}: rebuild the image "
+                            "with this gnclab (gnclab firmware build)", reader_.other_version(),
+                            link::protocol_version));
+  throw Error(fmt::format("the board sent no {} within {} s; see {}", waiting_for, timeout.count() / 1000,
+                          process_->log().string()));
+}
+
+LinkCounts BoardLink::counts() const {
+  LinkCounts c = counts_;
+  c.rejected = reader_.rejected();
+  return c;
 }
 
 BoardIdentity BoardLink::boot(const BuiltImage& image, const fs::path& scenario_file, std::size_t plugin_count) {

@@ -30,12 +30,25 @@ struct BoardIdentity {
 // in software double precision, may take much longer.
 inline constexpr std::chrono::milliseconds board_boot_timeout{60'000};
 
+// What the host does with the board's text and ack frames as they arrive (on_ack: by default
+// a refused command throws gnc::Error).
+struct LinkHandlers {
+  std::function<void(const link::Text&)> on_text;
+  std::function<void(const link::Ack&)> on_ack;
+};
+
+// What came over the link so far.
+struct LinkCounts {
+  uint64_t frames = 0, bytes = 0;
+  uint64_t rejected = 0;  // not COBS, too long, another version, bad CRC (link::FrameReader)
+  std::chrono::steady_clock::time_point last_frame{};
+};
+
 class BoardLink {
  public:
   // Starts `image`; the board's stderr and QEMU's messages go to <log_folder>/board.log (a
   // PIL board's semihosting output to semihosting.log). Throws gnc::Error when it cannot start.
-  BoardLink(const BuiltImage& image, const std::filesystem::path& log_folder,
-            std::function<void(const link::Text&)> on_text);
+  BoardLink(const BuiltImage& image, const std::filesystem::path& log_folder, LinkHandlers handlers);
 
   template <class Message>
   void send(const Message& m) {
@@ -45,10 +58,13 @@ class BoardLink {
     process_->write(wire, size);
   }
 
-  // The next frame that is neither text (handed to on_text) nor an accepted ack. Throws
-  // gnc::Error when none comes within `timeout` (naming `waiting_for`), the board refused a
-  // command, or speaks another protocol version.
+  // The next frame that is neither text nor ack (those go to the handlers). Throws gnc::Error
+  // when none comes within `timeout` (naming `waiting_for`) or the board speaks another
+  // protocol version.
   const link::Frame& next_frame(std::chrono::milliseconds timeout, const char* waiting_for);
+  // The same, nullptr when none came within `timeout`.
+  const link::Frame* poll(std::chrono::milliseconds timeout);
+  LinkCounts counts() const;
   // The wire bytes of the frame next_frame returned last (since the delimiter before it).
   std::size_t frame_wire_bytes() const { return frame_wire_bytes_; }
 
@@ -61,8 +77,12 @@ class BoardLink {
   const std::filesystem::path& log() const { return process_->log(); }
 
  private:
+  // The next frame already received that is neither text nor ack; nullptr when none is.
+  const link::Frame* take_buffered();
+
   std::unique_ptr<ChildProcess> process_;
-  std::function<void(const link::Text&)> on_text_;
+  LinkHandlers handlers_;
+  LinkCounts counts_;
   std::string boot_error_;  // the last error text before the board booted
   bool booted_ = false;
   link::FrameReader reader_;

@@ -7,7 +7,7 @@
 
 #include "common/error.hpp"
 #include "core/link/messages.hpp"
-#include "firmware/process.hpp"
+#include "firmware/board_link.hpp"
 #include "station/pacer.hpp"
 
 namespace gnc::station {
@@ -18,9 +18,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// As firmware/board_computer.cpp: a board boots in well under a second; a tick is answered at
-// once unless the machine is stalled.
-constexpr auto boot_timeout = 60s;
+// As firmware/board_computer.cpp: a tick is answered at once unless the machine is stalled.
 constexpr auto tick_timeout = 30s;
 constexpr std::size_t kept_warnings = 20;  // of the board's warnings, for the run's summary
 // How often a wait (a hold for start, pacing) looks at Ctrl-C, which cannot wake a condition
@@ -63,9 +61,9 @@ void put_state(double*& r, const gnc_state& s) {
   for (float v : s.omega_B_rad_s) *r++ = v;
 }
 
-class SitlStation final : public StationBoard {
+class LinkStation final : public StationBoard {
  public:
-  SitlStation(const scenario::Scenario& sc, const firmware::BuiltImage& image, const fs::path& logs,
+  LinkStation(const scenario::Scenario& sc, const firmware::BuiltImage& image, const fs::path& logs,
               const FlightOptions& options, std::function<bool()> interrupted)
       : scenario_(sc),
         options_(options),
@@ -73,15 +71,12 @@ class SitlStation final : public StationBoard {
         pacer_(options.rate),
         feedback_truth_(sc.simulation.feedback == scenario::Feedback::truth),
         calibration_s_(run::flight_config(sc).calibration_s) {
-    if (image.board != firmware::Board::sitl)
-      throw Error("gnclab station flies SITL images only in this version (--sitl)");
     for (const scenario::PluginChoice* c : choices()) slots_.push_back({c->plugin->descriptor, nullptr, 0, false});
     last_message_.resize(slots_.size());
-    std::error_code ec;
-    fs::create_directories(logs, ec);
-    const fs::path log = logs / "board.log";
-    std::ofstream(log, std::ios::trunc);
-    process_ = std::make_unique<firmware::ChildProcess>(std::vector<std::string>{image.executable.string()}, log);
+    link_ = std::make_unique<firmware::BoardLink>(
+        image, logs,
+        firmware::LinkHandlers{[this](const link::Text& text) { on_text(text); },
+                               [this](const link::Ack& ack) { on_ack(ack); }});
     boot(image);
   }
 
@@ -94,10 +89,7 @@ class SitlStation final : public StationBoard {
     // The flight is over: nothing else reads the link, so wait here (briefly) for the ack.
     try {
       const auto deadline = Clock::now() + 1s;
-      while (!events_.stop_acknowledged && Clock::now() < deadline) {
-        read_some(50ms);
-        drain(nullptr);
-      }
+      while (!events_.stop_acknowledged && Clock::now() < deadline) link_->poll(50ms);
     } catch (const Error&) {
       // The board is gone: its motors are off with it.
     }
@@ -241,70 +233,18 @@ class SitlStation final : public StationBoard {
   // ---- link ----
   template <class Message>
   bool send(const Message& m) {
-    uint8_t wire[link::max_wire];
-    const std::size_t size = link::encode(m, wire, sizeof wire);
-    if (!size) return false;
     if constexpr (std::is_same_v<Message, link::SensorFrame>) {
       // What the board's decoder will say of it: a frame it would reject is never sent.
+      uint8_t wire[link::max_wire];
+      const std::size_t size = link::encode(m, wire, sizeof wire);
       link::FrameReader reader;
       bool got = false;
       for (std::size_t i = 0; i < size; ++i) got = reader.push(wire[i]);
       link::SensorFrame decoded;
       if (!got || !link::decode(reader.frame(), decoded)) return false;
     }
-    process_->write(wire, size);
+    link_->send(m);
     return true;
-  }
-
-  void read_some(std::chrono::milliseconds timeout) {
-    at_ = 0;
-    got_ = process_->read(buffer_, sizeof buffer_, timeout);
-    bytes_ += got_;
-  }
-
-  // Takes the buffered bytes' frames: texts and acks handled here; returns at the first other
-  // frame (then `*other` holds it) or when the buffer is empty (false).
-  bool drain(const link::Frame** other) {
-    while (at_ < got_) {
-      if (!reader_.push(buffer_[at_++])) continue;
-      ++frames_;
-      last_frame_ = Clock::now();
-      const link::Frame& f = reader_.frame();
-      if (f.type == link::Type::text) {
-        link::Text text;
-        if (link::decode(f, text)) on_text(text);
-        else ++invalid_;
-        continue;
-      }
-      if (f.type == link::Type::ack) {
-        link::Ack ack;
-        if (link::decode(f, ack)) on_ack(ack);
-        else ++invalid_;
-        continue;
-      }
-      if (other) {
-        *other = &f;
-        return true;
-      }
-    }
-    return false;
-  }
-
-  const link::Frame& next_frame(std::chrono::milliseconds timeout, const char* waiting_for) {
-    const auto deadline = Clock::now() + timeout;
-    for (;;) {
-      const link::Frame* f = nullptr;
-      if (drain(&f)) return *f;
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-      if (left <= 0ms && reader_.other_version())
-        throw Error(fmt::format("the board speaks link protocol version {}, this gnclab {}: rebuild the image "
-                                "with this gnclab (gnclab firmware build)", reader_.other_version(),
-                                link::protocol_version));
-      if (left <= 0ms)
-        throw Error(fmt::format("the board sent no {} within {} s; see {}", waiting_for,
-                                timeout.count() / 1000, process_->log().string()));
-      read_some(left);
-    }
   }
 
   void on_ack(const link::Ack& ack) {
@@ -330,7 +270,6 @@ class SitlStation final : public StationBoard {
     if (text.level >= GNC_LOG_WARNING && warnings_.size() < kept_warnings)
       warnings_.push_back(fmt::format("{}: {}", who, text.text));
     if (text.plugin < last_message_.size() && text.level >= GNC_LOG_WARNING) last_message_[text.plugin] = text.text;
-    if (text.level == GNC_LOG_ERROR && !hub_) boot_error_ = text.text;
     text_to_hub(level_name(text.level), who, text.text);
   }
 
@@ -340,43 +279,17 @@ class SitlStation final : public StationBoard {
   }
 
   void boot(const firmware::BuiltImage& image) {
-    link::Hello hello;
-    try {
-      while (!link::decode(next_frame(boot_timeout, "hello"), hello)) {
-      }
-    } catch (const Error& e) {
-      if (!boot_error_.empty())
-        throw Error(fmt::format("{}: the board did not boot: {}", scenario_.file.string(), boot_error_));
-      throw;
-    }
-    if (hello.board != uint8_t(link::BoardId::sitl))
-      throw Error(fmt::format("the image answers as board {} where sitl was started; rebuild it", hello.board));
-    if (hello.image_id != image.generated.image_id)
-      throw Error(fmt::format("the board runs image {:08x} but {} generates {:08x}; rebuild it "
-                              "with gnclab firmware build", hello.image_id,
-                              scenario_.file.string(), image.generated.image_id));
-    if (hello.plugin_count != slots_.size())
-      throw Error("the board's plugins are not the scenario's; rebuild the image");
-    estimated_fields_ = hello.estimated_fields;
+    const firmware::BoardIdentity id = link_->boot(image, scenario_.file, slots_.size());
+    estimated_fields_ = id.hello.estimated_fields;
     BoardInfo info;
-    info.board = "sitl";
-    info.scenario = hello.scenario;
-    info.image_id = hello.image_id;
-    link::PluginInfo plugin;
-    for (uint8_t p = 0; p < hello.plugin_count;)
-      if (link::decode(next_frame(boot_timeout, "plugin list"), plugin) && plugin.index == p) {
-        info.plugins.push_back({p, role_name(plugin.role), plugin.slot, plugin.id});
-        ++p;
-      }
-    link::SignalInfo signal;
-    for (uint8_t s = 0; s < hello.signal_count;) {
-      if (!link::decode(next_frame(boot_timeout, "signal list"), signal) || signal.index != s) continue;
-      signals_.names.emplace_back(signal.name);
-      signals_.units.emplace_back(signal.unit);
-      signals_.values.push_back(0.0f);
-      info.signals.push_back({signal.name, signal.unit});
-      ++s;
-    }
+    info.board = firmware::board_name(image.board);
+    info.scenario = id.hello.scenario;
+    info.image_id = id.hello.image_id;
+    for (const link::PluginInfo& p : id.plugins) info.plugins.push_back({p.index, role_name(p.role), p.slot, p.id});
+    signals_.names = id.signal_names;
+    signals_.units = id.signal_units;
+    signals_.values.assign(id.signal_names.size(), 0.0f);
+    for (std::size_t s = 0; s < id.signal_names.size(); ++s) info.signals.push_back({id.signal_names[s], id.signal_units[s]});
     info.channels = sample_channels(info.signals);
     info.rate = options_.rate;
     info.duration_s = scenario_.simulation.duration_s;
@@ -390,7 +303,7 @@ class SitlStation final : public StationBoard {
 
   const link::MotorFrame& wait_for_motors(uint32_t tick) {
     for (;;) {
-      const link::Frame& f = next_frame(tick_timeout, "motor frame");
+      const link::Frame& f = link_->next_frame(tick_timeout, "motor frame");
       if (f.type != link::Type::motors) {
         ++unexpected_;
         continue;
@@ -419,20 +332,21 @@ class SitlStation final : public StationBoard {
     for (uint16_t v : m.pulse_us) *r++ = v;
     for (float v : signals_.values) *r++ = v;
     hub_->publish(row_.data());
-    const uint64_t rejected = reader_.rejected(), late = pacer_.late();
+    const firmware::LinkCounts counts = link_->counts();
+    const uint64_t late = pacer_.late();
     hub_->update([&](LiveState& live, LinkCounters& link) {
       live.tick = in.tick;
       live.time_s = in.time_s;
       live.mode = flight::mode_name(m.mode);
       live.state = flight::state_name(m.state);
       live.pacing_late = late;
-      link.frames = frames_;
-      link.bytes = bytes_;
-      link.rejected = rejected;
-      link.invalid = invalid_ + unexpected_;
+      link.frames = counts.frames;
+      link.bytes = counts.bytes;
+      link.rejected = counts.rejected;
+      link.invalid = unexpected_;
       link.acks = acks_;
       link.last_ack_round_trip_ms = round_trip_ms_;
-      link.last_frame = last_frame_;
+      link.last_frame = counts.last_frame;
     });
   }
 
@@ -442,12 +356,10 @@ class SitlStation final : public StationBoard {
   Pacer pacer_;
   bool feedback_truth_;
   float calibration_s_;
-  std::unique_ptr<firmware::ChildProcess> process_;
   std::unique_ptr<Hub> hub_;
   std::vector<flight::PluginSlot> slots_;
   std::vector<std::string> last_message_, warnings_;
   std::vector<TextMessage> early_texts_;
-  std::string boot_error_;
   run::SignalTable signals_;
   uint32_t estimated_fields_ = 0;
   std::vector<PluginMessage> station_messages_;
@@ -460,12 +372,9 @@ class SitlStation final : public StationBoard {
   uint32_t last_tick_ = 0;
   double last_time_s_ = 0;
   std::vector<double> row_;
-  link::FrameReader reader_;
-  uint8_t buffer_[4096];
-  std::size_t at_ = 0, got_ = 0;
-  uint64_t frames_ = 0, bytes_ = 0, invalid_ = 0, unexpected_ = 0, acks_ = 0;
-  Clock::time_point last_frame_{};
+  uint64_t unexpected_ = 0, acks_ = 0;  // frames that are not motor frames (or do not decode); acks
   link::MotorFrame motors_;
+  std::unique_ptr<firmware::BoardLink> link_;  // last: its handlers use the members above
 };
 
 }  // namespace
@@ -474,7 +383,7 @@ std::unique_ptr<StationBoard> StationBoard::start(const scenario::Scenario& scen
                                                   const firmware::BuiltImage& image,
                                                   const fs::path& log_folder, const FlightOptions& options,
                                                   std::function<bool()> interrupted) {
-  return std::make_unique<SitlStation>(scenario, image, log_folder, options, std::move(interrupted));
+  return std::make_unique<LinkStation>(scenario, image, log_folder, options, std::move(interrupted));
 }
 
 }  // namespace gnc::station

@@ -1,12 +1,12 @@
-// The SITL board under the station: the firmware program in the simulator's loop in lockstep
-// over the link, as gnclab firmware sitl flies it (firmware/board_computer.hpp), with what a
+// The board under the station: the SITL program, or the Cortex-M4F image under QEMU, in the
+// simulator's loop in lockstep over the link (firmware/board_link.hpp), as gnclab firmware
+// sitl|pil flies it (firmware/board_computer.hpp), with what a
 // ground station adds: each tick paced to the wall clock, the start sent only when the page
 // (or a scripted tick) says so, the emergency stop sent at once and repeated until the board
 // acknowledges it, and every tick's numbers and the board's messages handed to the Hub.
 //
-// Why not firmware::start_board: that computer sends start as soon as the board boots and keeps
-// the hello to itself. The boot handshake below follows it; the link codec, the child process
-// and the image are the same code.
+// Why not firmware::start_board: that computer sends start as soon as the board boots; the
+// process, the framing and the boot handshake are the same code (firmware::BoardLink).
 #pragma once
 
 #include <filesystem>

@@ -124,8 +124,9 @@ gnc_firmware_test(pil_tracks_sitl.demo python3 "${here}/pil_tracks_sitl.py" $<TA
   ${demo} "${out}/demo" 15 0.05)
 set_tests_properties(firmware.pil_tracks_sitl.demo PROPERTIES LABELS pil)
 # Both fly the demo's SITL image from out/demo/sitl: one at a time under ctest -j.
-set_tests_properties(firmware.pil_tracks_sitl.demo firmware.sitl_log_equals_simulator.demo
-  PROPERTIES RESOURCE_LOCK firmware_demo_sitl)
+set_tests_properties(firmware.sitl_log_equals_simulator.demo PROPERTIES RESOURCE_LOCK firmware_demo_sitl)
+# (It also flies out/demo/pil, whose image the demo's other PIL tests fly.)
+set_tests_properties(firmware.pil_tracks_sitl.demo PROPERTIES RESOURCE_LOCK "firmware_demo_sitl;firmware_demo_pil")
 # The Sim 3 plugin set boots on the Cortex-M4F (the LQR gain designed on the host), flies, and
 # its flight step stays within the 100,000-instruction budget.
 gnc_firmware_test(pil_step_budget.sim3 sh "${here}/pil_step_budget.sh" $<TARGET_FILE:gnclab>

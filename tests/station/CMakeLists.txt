@@ -21,6 +21,19 @@ set_tests_properties(station.recording_equals_firmware_sitl station.page_starts_
 set_tests_properties(station.recording_equals_firmware_sitl station.ctrl_c_sends_the_emergency_stop
   PROPERTIES LABELS firmware)
 set_tests_properties(station.page_starts_plots_and_stops_in_headless_chromium PROPERTIES LABELS browser)
+# --pil: the demo's qemu-an386 image under QEMU, its first 6 s, as gnclab firmware pil records it.
+set(pil_image "${PROJECT_BINARY_DIR}/tests/firmware/out/demo/pil/image")
+add_test(NAME station.pil_recording_equals_firmware_pil COMMAND sh -c [[
+  set -e; rm -rf "$2" && mkdir -p "$2"
+  "$0" firmware pil scenarios/demo/hover_waypoints.toml --image "$1" --duration 6 -o "$2/pil" > "$2/pil.txt"
+  "$0" station --pil scenarios/demo/hover_waypoints.toml --image "$1" --duration 6 --start-at-tick 0 --rate 1000     --exit-when-done -o "$2/station" > "$2/station.txt"
+  grep -q "on the qemu-an386 board" "$2/station.txt"
+  cmp "$2/pil/log.ulg" "$2/station/log.ulg" && echo "the station's PIL recording equals gnclab firmware pil's"]]
+  $<TARGET_FILE:gnclab> "${pil_image}" "${out}/pil")
+set_tests_properties(station.pil_recording_equals_firmware_pil PROPERTIES LABELS pil WORKING_DIRECTORY
+  "${PROJECT_SOURCE_DIR}" ENVIRONMENT "GNC_PLUGIN_PATH=" TIMEOUT 300 RESOURCE_LOCK firmware_demo_pil)
+add_test(NAME station.usage_no_board COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 2
+  "give the board: --sitl SCENARIO or --pil SCENARIO" -- $<TARGET_FILE:gnclab> station)
 add_test(NAME station.help COMMAND gnclab station --help)
 set_tests_properties(station.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab station .*--sitl SCENARIO")
 add_test(NAME station.error_unknown_scenario COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
@@ -31,4 +44,5 @@ add_test(NAME station.error_bad_listen_address COMMAND "${PROJECT_SOURCE_DIR}/te
   "--listen 'nowhere' is not an IP address" -- $<TARGET_FILE:gnclab> station --sitl scenarios/demo/hover_waypoints.toml
   --listen nowhere -o "${out}/listen")
 set_tests_properties(station.help station.error_unknown_scenario station.usage_bad_rate station.error_bad_listen_address
+  station.usage_no_board
   PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
