@@ -108,13 +108,13 @@ int fly(const FirmwareArgs& a, const OneRun& one) {
     const double rate_hz = run::flight_config(sc).rate_hz;
     const double bytes_per_s = double(t->frame_bytes) * rate_hz / t->every_ticks;
     fmt::print("telemetry: every {} flight ticks ({:.1f} Hz), frames of at most {} B: {:.1f} KB/s{}; {} frames "
-               "received, {} missed: {}\n",
+               "received, {} missed, {} rejected: {}\n",
                t->every_ticks, rate_hz / t->every_ticks, t->frame_bytes, bytes_per_s / 1000,
                t->budget_bytes_per_s > 0
                    ? fmt::format(" of the nano33ble UART's {:.1f} KB/s ({:.0f} %)", t->budget_bytes_per_s / 1000,
                                  100 * bytes_per_s / t->budget_bytes_per_s)
                    : "",
-               t->counts.frames, t->counts.missed, (out / "telemetry.ulg").string());
+               t->counts.frames, t->counts.missed, t->rejected, (out / "telemetry.ulg").string());
   }
   write_metrics_json(out / "metrics.json", sc, result, a.action);
   fmt::print("wrote {}\n", out.string());

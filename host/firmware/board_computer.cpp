@@ -202,10 +202,9 @@ class LinkComputer final : public BoardComputer {
     for (;;) {
       const link::Frame& f = link_.next_frame(tick_timeout, "motor frame");
       if (f.type == link::Type::telemetry && telemetry_log_) {
-        if (!link::decode(f, telemetry_frame_))
-          throw Error(fmt::format("the board's telemetry before tick {} was rejected: a NaN, an infinity or a "
-                                  "value beyond the link's limits; the run was stopped", tick));
-        telemetry_log_->record(telemetry_frame_, link_.frame_wire_bytes());
+        // Observations, not commands: one that does not decode is counted and the flight goes on.
+        if (link::decode(f, telemetry_frame_)) telemetry_log_->record(telemetry_frame_, link_.frame_wire_bytes());
+        else ++telemetry_.rejected;
         continue;
       }
       if (f.type != link::Type::motors) continue;

@@ -42,6 +42,7 @@ struct TelemetryReport {
   std::size_t frame_bytes = 0;         // at most, on the wire
   double budget_bytes_per_s = 0;       // the link's, when chosen within a budget; else 0
   TelemetryCounts counts;
+  uint64_t rejected = 0;               // frames that did not decode (a NaN, a value off limits)
 };
 
 class BoardComputer : public run::FlightComputer {

@@ -78,7 +78,7 @@ endforeach()
 # nano33ble UART's budget every N-th tick of it; and on the Cortex-M4F under QEMU, none missed.
 gnc_firmware_test(telemetry_equals_log.sim3 sh "${here}/telemetry_equals_log.sh" $<TARGET_FILE:gnclab>
   ${sim3} "${out}/telemetry")
-gnc_firmware_test(telemetry_within_budget.pil sh -c "\"$0\" firmware pil $1 --duration 4 --telemetry-budget -o \"$2\" --image \"$3\" | grep \"^telemetry: every 3 flight ticks.* 0 missed\" && test -s \"$2/telemetry.ulg\""
+gnc_firmware_test(telemetry_within_budget.pil sh -c "\"$0\" firmware pil $1 --duration 4 --telemetry-budget -o \"$2\" --image \"$3\" | grep \"^telemetry: every 3 flight ticks.* 0 missed, 0 rejected\" && test -s \"$2/telemetry.ulg\""
   $<TARGET_FILE:gnclab> ${demo} "${out}/telemetry-pil" "${out}/demo/pil/image")
 set_tests_properties(firmware.telemetry_within_budget.pil PROPERTIES LABELS pil RESOURCE_LOCK firmware_demo_pil)
 # A prebuilt image (the faulty scenario's, built with the project) flown with --image.

@@ -39,6 +39,6 @@ command = rows(f"{out}/budget/telemetry/telemetry_command_0.csv")
 ticks = [int(r[command[0].index("tick")]) for r in command[1:]]
 assert ticks == list(range(every - 1, ticks[-1] + 1, every)), ticks[:5]
 assert sent[1:] == [logged[1 + t] for t in ticks], "the budget's telemetry is not every N-th tick of the log"
-assert "0 missed" in open(f"{out}/budget.txt").read()
+assert "0 missed, 0 rejected" in open(f"{out}/budget.txt").read()
 print(f"telemetry equals the log on {len(topics)} topics at every tick, and every {every} ticks within the budget")
 PY
