@@ -59,6 +59,7 @@ struct StationArgs {
   uint16_t port = 0;
   std::string listen = "127.0.0.1";
   std::optional<uint32_t> start_at_tick;
+  std::optional<std::string> controller;
   bool exit_when_done = false;
 };
 
@@ -114,6 +115,7 @@ int station_main(const StationArgs& a) {
   station::FlightOptions options;
   options.rate = a.rate;
   options.start_at_tick = a.start_at_tick;
+  options.controller_slot = a.controller;
   const std::unique_ptr<station::StationBoard> board = start_board_ignoring_ctrl_c(sc, image, out, options, interrupted);
   interrupts = std::make_unique<compare::InterruptRequests>();
   const run::RunLogFiles logs(sc, out, sc.output.log, one.variant);
@@ -203,6 +205,9 @@ Action add_station_command(CLI::App& gnclab) {
   cmd->add_option("--start-at-tick", a->start_at_tick, "send start before flight tick N instead of waiting for the page")
       ->type_name("N")
       ->check(CLI::Range(uint32_t(0), uint32_t(1) << 31));
+  cmd->add_option("--controller", a->controller, "fly with the controller in SLOT (controller or recovery_controller) "
+                                                 "instead of the page's choice: selected on the board before flight")
+      ->type_name("SLOT");
   cmd->add_flag("--exit-when-done", a->exit_when_done, "exit when the flight ends instead of serving the page until Ctrl-C");
   cmd->footer(station_footer);
   return [a, sitl, pil, pil_scenario] {

@@ -30,6 +30,7 @@ void write_events_file(const std::filesystem::path& file, const StationEvents& e
         {"sends", events.stop_sends},
         {"acknowledged", events.stop_acknowledged},
         {"acknowledged_before_tick", or_null(events.stop_acknowledged_before_tick)}}},
+      {"controller", or_null(events.controller_slot)},
       {"pacing_late", live.pacing_late},
       {"last_tick", live.tick},
       {"last_state", live.state}};

@@ -1,5 +1,6 @@
 #include "station/hub.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gnc::station {
@@ -29,7 +30,9 @@ Hub::Commands Hub::take_commands() {
 
 bool Hub::wait_for_command(Clock::time_point until) {
   std::unique_lock lock(mutex_);
-  return command_ready_.wait_until(lock, until, [this] { return pending_.start || pending_.stop; });
+  return command_ready_.wait_until(lock, until, [this] {
+    return pending_.start || pending_.stop || pending_.select_controller.has_value();
+  });
 }
 
 void Hub::request_start() {
@@ -47,6 +50,19 @@ void Hub::request_stop(const std::string& source) {
     pending_.stop = true;
   }
   command_ready_.notify_all();
+}
+
+bool Hub::request_select_controller(unsigned plugin) {
+  const bool controller = std::any_of(info_.plugins.begin(), info_.plugins.end(), [&](const PluginEntry& p) {
+    return p.index == plugin && (p.role == "controller" || p.role == "recovery_controller");
+  });
+  if (!controller) return false;
+  {
+    std::lock_guard lock(mutex_);
+    pending_.select_controller = plugin;
+  }
+  command_ready_.notify_all();
+  return true;
 }
 
 LiveState Hub::live() const {
@@ -99,6 +115,7 @@ json Hub::status_json(RateMemo& previous, uint64_t points_dropped) const {
       live_.stop_sent_before_tick ? json(*live_.stop_sent_before_tick) : json(nullptr);
   status["start_sent_before_tick"] =
       live_.start_sent_before_tick ? json(*live_.start_sent_before_tick) : json(nullptr);
+  status["active_controller"] = live_.active_controller ? json(*live_.active_controller) : json(nullptr);
   return status;
 }
 

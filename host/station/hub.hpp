@@ -1,6 +1,7 @@
 // What the flight loop and the web server share, behind one mutex held only to copy bounded
 // data: the board's hello, the live state and link health, the latest samples (SampleRing), the
-// board's text messages, and the page's commands (start, emergency stop) on their way to the
+// board's text messages, and the page's commands (start, emergency stop, the controller to fly
+// with) on their way to the
 // flight loop. The flight loop never waits on the server: it only takes the mutex for a copy.
 #pragma once
 
@@ -57,6 +58,7 @@ struct LiveState {
   std::string stop_source;  // "page", "Ctrl-C"
   std::optional<uint32_t> stop_sent_before_tick;
   uint32_t stop_sends = 0;
+  std::optional<unsigned> active_controller;  // the plugin index the board flies with, once known
   bool ended = false;
   std::string end_summary;
   uint64_t pacing_late = 0;
@@ -87,6 +89,7 @@ class Hub {
   struct Commands {
     bool start = false, stop = false;
     std::string stop_source;
+    std::optional<unsigned> select_controller;  // a plugin index (PluginEntry::index)
   };
   Commands take_commands();
   // Waits until a command is pending or `until`, whichever comes first; true when one is.
@@ -95,6 +98,9 @@ class Hub {
   // ---- [any thread] ----
   void request_start();
   void request_stop(const std::string& source);
+  // Before flight only (the board refuses it after start); `plugin` must be a controller's or
+  // the recovery controller's index: false, and nothing requested, otherwise.
+  bool request_select_controller(unsigned plugin);
   LiveState live() const;
 
   // ---- [server thread] ----

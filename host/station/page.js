@@ -1,6 +1,7 @@
 // The station's page: one WebSocket (same host, the URL's token) brings the board's hello, then
 // every 50 ms the state, link health, new sample rows and board texts; the page sends
-// {"type": "start"} (controlling page only, after a confirmation) and {"type": "stop"}.
+// {"type": "start"} (controlling page only, after a confirmation), {"type": "select_controller",
+// "index": N} (controlling page, before start) and {"type": "stop"}.
 // window.station exposes what the page holds, for the browser test.
 "use strict";
 (() => {
@@ -31,6 +32,10 @@
     if (!window.confirm("Arm and start the flight? The motors will spin.")) return;
     ws.send(JSON.stringify({type: "start"}));
   });
+  $("controller").addEventListener("change", () => {
+    if (!S.control) return;
+    ws.send(JSON.stringify({type: "select_controller", index: Number($("controller").value)}));
+  });
   $("pause").addEventListener("click", () => {
     paused = !paused;
     text($("pause"), paused ? "Resume" : "Pause");
@@ -60,6 +65,14 @@
     const p = $("plugins");
     p.replaceChildren();
     for (const pl of h.plugins) row(p, pl.slot, pl.id);
+    const sel = $("controller");
+    sel.replaceChildren();
+    for (const pl of h.plugins.filter(pl => pl.role === "controller" || pl.role === "recovery_controller")) {
+      const o = document.createElement("option");
+      o.value = String(pl.index);
+      text(o, `${pl.slot}: ${pl.id}`);
+      sel.append(o);
+    }
     const c = $("channels");
     c.replaceChildren();
     channels.forEach((ch, i) => {
@@ -137,6 +150,9 @@
     text($("rtt"), l.ack_round_trip_ms < 0 ? "-" : `${fixed(l.ack_round_trip_ms, 2)} ms`);
     text($("since"), l.since_last_frame_s < 0 ? "-" : `${fixed(l.since_last_frame_s, 2)} s`);
     $("start").disabled = !S.control || s.started || s.stop_requested || s.ended;
+    const sel = $("controller");
+    sel.disabled = !S.control || s.started || s.stop_requested || s.ended || sel.options.length < 2;
+    if (s.active_controller !== null && document.activeElement !== sel) sel.value = String(s.active_controller);
     const badge = $("connection");
     badge.className = "badge " + (s.held ? "held" : "ok");
     text(badge, s.ended ? "flight over" : s.held ? "waiting for start" : "live");

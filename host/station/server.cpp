@@ -102,7 +102,8 @@ class PageSession : public std::enable_shared_from_this<PageSession> {
     });
   }
 
-  // A page's message: {"type": "start"} or {"type": "stop"}; anything else is answered with an
+  // A page's message: {"type": "start"}, {"type": "stop"} or {"type": "select_controller",
+  // "index": N} (a controller's plugin index, before flight); anything else is answered with an
   // error message, never trusted further.
   void on_message() {
     const std::string text = beast::buffers_to_string(in_.data());
@@ -114,8 +115,16 @@ class PageSession : public std::enable_shared_from_this<PageSession> {
     } else if (type == "start") {
       if (server_.controls(this)) server_.hub.request_start();
       else queue(dump({{"type", "error"}, {"text", "this page is read-only: another page controls the flight"}}));
+    } else if (type == "select_controller") {
+      const bool has_index = m.contains("index") && m["index"].is_number_unsigned() && m["index"].get<uint64_t>() < 256;
+      if (!server_.controls(this))
+        queue(dump({{"type", "error"}, {"text", "this page is read-only: another page controls the flight"}}));
+      else if (!has_index || !server_.hub.request_select_controller(m["index"].get<unsigned>()))
+        queue(dump({{"type", "error"}, {"text", "select_controller: \"index\" must be the plugin index of one of "
+                                                 "the board's controllers (its hello lists them)"}}));
     } else {
-      queue(dump({{"type", "error"}, {"text", "unknown message: the page sends {\"type\": \"start\"} or {\"type\": \"stop\"}"}}));
+      queue(dump({{"type", "error"}, {"text", "unknown message: the page sends {\"type\": \"start\"}, {\"type\": "
+                                               "\"stop\"} or {\"type\": \"select_controller\", \"index\": N}"}}));
     }
   }
 

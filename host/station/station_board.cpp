@@ -78,6 +78,16 @@ class LinkStation final : public StationBoard {
         firmware::LinkHandlers{[this](const link::Text& text) { on_text(text); },
                                [this](const link::Ack& ack) { on_ack(ack); }});
     boot(image);
+    if (options.controller_slot) {
+      const auto chosen = std::find_if(hub_->info().plugins.begin(), hub_->info().plugins.end(), [&](const PluginEntry& p) {
+        return p.slot == *options.controller_slot && (p.role == "controller" || p.role == "recovery_controller");
+      });
+      if (chosen == hub_->info().plugins.end())
+        throw Error(fmt::format("--controller '{}': the image has no controller in that slot; its controllers are in "
+                                "'controller'{}", *options.controller_slot,
+                                scenario_.recovery_controller ? " and 'recovery_controller'" : ""));
+      select_controller(chosen->index);
+    }
   }
 
   Hub& hub() override { return *hub_; }
@@ -166,7 +176,17 @@ class LinkStation final : public StationBoard {
     if (!hub_) return;
     const Hub::Commands c = hub_->take_commands();
     if (c.stop) begin_stop(c.stop_source, tick);
+    if (c.select_controller) {
+      if (start_sent_) text_to_hub("warning", "station", "the controller is chosen before start only");
+      else select_controller(*c.select_controller);
+    }
     if (c.start && !start_sent_ && !stop_requested_) send_start(tick);
+  }
+
+  // The board acks it (or refuses: not a controller, already flying) with the next frames.
+  void select_controller(unsigned plugin) {
+    requested_controller_ = plugin;
+    link_->send(link::SelectController{uint8_t(plugin)});
   }
 
   void send_start(uint32_t tick) {
@@ -255,6 +275,13 @@ class LinkStation final : public StationBoard {
       events_.stop_acknowledged_before_tick = last_tick_ + 1;
       round_trip_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - stop_sent_at_).count();
       if (hub_) hub_->update([](LiveState& live, LinkCounters&) { live.stop_acknowledged = true; });
+    } else if (ack.command == link::Type::select_controller && accepted && requested_controller_) {
+      const PluginEntry& p = hub_->info().plugins.at(*requested_controller_);
+      events_.controller_slot = p.slot;
+      hub_->update([&](LiveState& live, LinkCounters&) { live.active_controller = p.index; });
+      text_to_hub("info", "station", fmt::format("the board flies with {} '{}'", p.slot, p.id));
+      station_messages_.push_back({GNC_LOG_INFO, float(last_time_s_), "station",
+                                   fmt::format("controller {} '{}' selected before flight", p.slot, p.id)});
     } else if (ack.command == link::Type::start && accepted) {
       round_trip_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - start_sent_at_).count();
     } else if (!accepted) {
@@ -296,6 +323,7 @@ class LinkStation final : public StationBoard {
     info.flight_rate_hz = scenario_.flight.rate_hz;
     info.start_at_tick = options_.start_at_tick;
     hub_ = std::make_unique<Hub>(std::move(info), options_.sample_capacity);
+    hub_->update([&](LiveState& live, LinkCounters&) { live.active_controller = id.hello.active_controller; });
     for (TextMessage& t : early_texts_) hub_->add_text(t.level, t.who, t.text, 0);
     early_texts_.clear();
     row_.resize(hub_->info().channels.size());
@@ -372,6 +400,7 @@ class LinkStation final : public StationBoard {
   uint32_t last_tick_ = 0;
   double last_time_s_ = 0;
   std::vector<double> row_;
+  std::optional<unsigned> requested_controller_;
   uint64_t unexpected_ = 0, acks_ = 0;  // frames that are not motor frames (or do not decode); acks
   link::MotorFrame motors_;
   std::unique_ptr<firmware::BoardLink> link_;  // last: its handlers use the members above

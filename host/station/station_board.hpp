@@ -23,6 +23,9 @@ namespace gnc::station {
 struct FlightOptions {
   double rate = 1;                       // simulated seconds per wall second
   std::optional<uint32_t> start_at_tick;  // scripted start, sent before this tick's sensor frame
+  // Scripted controller choice ("recovery_controller"), sent once the board booted. Throws
+  // gnc::Error at start() when the image has no controller in that slot.
+  std::optional<std::string> controller_slot;
   std::size_t sample_capacity = 1 << 16;  // rows the page may lag behind
 };
 
@@ -35,6 +38,7 @@ struct StationEvents {
   uint32_t stop_sends = 0;
   bool stop_acknowledged = false;
   std::optional<uint32_t> stop_acknowledged_before_tick;
+  std::optional<std::string> controller_slot;  // the controller the board flies with, when chosen and acked
 };
 
 class StationBoard : public run::FlightComputer {

@@ -32,6 +32,29 @@ add_test(NAME station.pil_recording_equals_firmware_pil COMMAND sh -c [[
   $<TARGET_FILE:gnclab> "${pil_image}" "${out}/pil")
 set_tests_properties(station.pil_recording_equals_firmware_pil PROPERTIES LABELS pil WORKING_DIRECTORY
   "${PROJECT_SOURCE_DIR}" ENVIRONMENT "GNC_PLUGIN_PATH=" TIMEOUT 300 RESOURCE_LOCK firmware_demo_pil)
+# --controller: the faulty-ESC flight with its recovery controller chosen before flight: the board
+# acks, flies with it (another flight than the default), station.json and the log say so.
+set(faulty_image "${PROJECT_BINARY_DIR}/tests/firmware/out/faulty/sitl/image")
+add_test(NAME station.controller_chosen_before_flight COMMAND sh -c [[
+  set -e; rm -rf "$2" && mkdir -p "$2"
+  for c in "" "--controller recovery_controller"; do
+    d="$2/run${c:+_recovery}"
+    "$0" station --sitl scenarios/faults/faulty_esc_free_flight.toml --image "$1" --rate 1000 --start-at-tick 0       --exit-when-done -o "$d" $c > "$d.txt" 2>&1 || [ $? = 3 ]
+  done
+  grep -q '"controller": "recovery_controller"' "$2/run_recovery/station.json"
+  grep -q '"controller": null' "$2/run/station.json"
+  "$0" log info "$2/run_recovery" | grep -q "controller recovery_controller 'gnclab.pid_inner' selected before flight"
+  ! cmp -s "$2/run/log.ulg" "$2/run_recovery/log.ulg"
+  echo "the board flew with the recovery controller chosen before flight"]]
+  $<TARGET_FILE:gnclab> "${faulty_image}" "${out}/controller")
+set_tests_properties(station.controller_chosen_before_flight PROPERTIES LABELS firmware WORKING_DIRECTORY
+  "${PROJECT_SOURCE_DIR}" ENVIRONMENT "GNC_PLUGIN_PATH=" TIMEOUT 300 RESOURCE_LOCK firmware_faulty_sitl)
+add_test(NAME station.error_unknown_controller COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
+  "--controller 'nope': the image has no controller in that slot" -- $<TARGET_FILE:gnclab> station --sitl
+  scenarios/faults/faulty_esc_free_flight.toml --image "${faulty_image}" --start-at-tick 0 --exit-when-done
+  --controller nope -o "${out}/nope")
+set_tests_properties(station.error_unknown_controller PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+  ENVIRONMENT "GNC_PLUGIN_PATH=" RESOURCE_LOCK firmware_faulty_sitl)
 add_test(NAME station.usage_no_board COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 2
   "give the board: --sitl SCENARIO or --pil SCENARIO" -- $<TARGET_FILE:gnclab> station)
 add_test(NAME station.help COMMAND gnclab station --help)

@@ -147,6 +147,30 @@ TEST_CASE("station: the first page controls, the second watches and cannot start
   CHECK(receive(*second, "role")["control"] == true);  // the watcher takes over
 }
 
+TEST_CASE("station: the controlling page chooses a controller by its plugin index; any other index or page is refused") {
+  Fixture f;
+  auto first = f.page(f.origin());
+  receive(*first, "hello");
+  auto second = f.page(f.origin());
+  receive(*second, "hello");
+  second->write(asio::buffer(std::string(R"({"type":"select_controller","index":1})")));
+  CHECK(receive(*second, "error")["text"].get<std::string>().find("read-only") != std::string::npos);
+  for (const char* bad : {R"({"type":"select_controller","index":0})", R"({"type":"select_controller","index":7})",
+                          R"({"type":"select_controller","index":-1})", R"({"type":"select_controller"})"}) {
+    first->write(asio::buffer(std::string(bad)));
+    CHECK_MESSAGE(receive(*first, "error")["text"].get<std::string>().find("plugin index of one of the board's "
+                                                                          "controllers") != std::string::npos, bad);
+  }
+  CHECK(!f.hub.take_commands().select_controller);
+  first->write(asio::buffer(std::string(R"({"type":"select_controller","index":1})")));
+  std::optional<unsigned> chosen;
+  for (int i = 0; i < 200 && !chosen; ++i) {
+    f.hub.wait_for_command(Hub::Clock::now() + std::chrono::milliseconds(50));
+    chosen = f.hub.take_commands().select_controller;
+  }
+  CHECK(chosen == 1u);
+}
+
 TEST_CASE("station: samples published by the flight arrive in the page's updates") {
   Fixture f;
   auto page = f.page(f.origin());
