@@ -1,9 +1,8 @@
 # The host side of the firmware: the registry generator, the image
 # build driver and the boards in the loop (SITL process, QEMU processor-in-the-loop).
 
-add_library(gnclab_firmware_host STATIC generator.cpp host_design.cpp process.cpp image_build.cpp link_budget.cpp telemetry_log.cpp
-  board_link.cpp
-  board_computer.cpp)
+add_library(gnclab_firmware_host STATIC generator.cpp host_design.cpp process.cpp image_build.cpp
+  link_budget.cpp telemetry_log.cpp board_link.cpp lockstep.cpp board_computer.cpp)
 target_include_directories(gnclab_firmware_host PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(gnclab_firmware_host PUBLIC gnclab_run gnclab_scenario gnclab_flight_core
   gnclab_plugin_host gnclab_ulog gnclab_common fmt::fmt PRIVATE gnc_lqr_math)

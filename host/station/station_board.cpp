@@ -7,7 +7,7 @@
 
 #include "common/error.hpp"
 #include "core/link/messages.hpp"
-#include "firmware/board_link.hpp"
+#include "firmware/lockstep.hpp"
 #include "station/pacer.hpp"
 
 namespace gnc::station {
@@ -18,8 +18,6 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// As firmware/board_computer.cpp: a tick is answered at once unless the machine is stalled.
-constexpr auto tick_timeout = 30s;
 constexpr std::size_t kept_warnings = 20;  // of the board's warnings, for the run's summary
 // How often a wait (a hold for start, pacing) looks at Ctrl-C, which cannot wake a condition
 // variable from a signal handler.
@@ -69,14 +67,8 @@ class LinkStation final : public StationBoard {
         options_(options),
         interrupted_(std::move(interrupted)),
         pacer_(options.rate),
-        feedback_truth_(sc.simulation.feedback == scenario::Feedback::truth),
-        calibration_s_(run::flight_config(sc).calibration_s) {
-    for (const scenario::PluginChoice* c : choices()) slots_.push_back({c->plugin->descriptor, nullptr, 0, false});
-    last_message_.resize(slots_.size());
-    link_ = std::make_unique<firmware::BoardLink>(
-        image, logs,
-        firmware::LinkHandlers{[this](const link::Text& text) { on_text(text); },
-                               [this](const link::Ack& ack) { on_ack(ack); }});
+        lockstep_(sc, image, logs,
+                  {[this](const link::Text& text) { on_text(text); }, [this](const link::Ack& ack) { on_ack(ack); }}) {
     boot(image);
     if (options.controller_slot) {
       const auto chosen = std::find_if(hub_->info().plugins.begin(), hub_->info().plugins.end(), [&](const PluginEntry& p) {
@@ -99,7 +91,7 @@ class LinkStation final : public StationBoard {
     // The flight is over: nothing else reads the link, so wait here (briefly) for the ack.
     try {
       const auto deadline = Clock::now() + 1s;
-      while (!events_.stop_acknowledged && Clock::now() < deadline) link_->poll(50ms);
+      while (!events_.stop_acknowledged && Clock::now() < deadline) lockstep_.link().poll(50ms);
     } catch (const Error&) {
       // The board is gone: its motors are off with it.
     }
@@ -117,59 +109,27 @@ class LinkStation final : public StationBoard {
     // tick's motor frame).
     if (stop_requested_ && !events_.stop_acknowledged && last_stop_send_tick_ != in.tick) send_stop(in.tick);
 
-    link::SensorFrame frame;
-    frame.tick = in.tick;
-    frame.time_s = in.time_s;
-    frame.sensors = *in.sensors;
-    frame.has_truth = feedback_truth_ && in.time_s >= calibration_s_;
-    if (frame.has_truth) frame.truth = *in.truth;
-    if (!send(frame))
-      throw Error(fmt::format("t = {:.4f} s: the simulated sensor readings or truth hold a NaN or a "
-                              "value beyond what the link carries (firmware/core/link/"
-                              "messages.hpp limits); the run was stopped", in.time_s));
-    const link::MotorFrame& m = wait_for_motors(in.tick);
-    out.mode = m.mode;
-    out.estimate = m.estimate;
-    out.reference = m.reference;
-    out.command = m.command;
-    for (int i = 0; i < 4; ++i) out.motor_thrust_N[i] = m.motor_thrust_N[i];
-    out.saturated = m.saturated;
-    for (std::size_t s = 0; s < signals_.values.size() && s < m.signal_count; ++s) signals_.values[s] = m.signals[s];
+    // (Frames other than the motor frame between ticks: the board sends none unasked.)
+    const flight::TickResult result = lockstep_.tick(in, out, [this](const link::Frame&) { ++unexpected_; });
+    const link::MotorFrame& m = lockstep_.motors();
     last_state_ = m.state;
     last_tick_ = in.tick;
     publish(in, m);
-    if (m.fault == flight::Fault::none) return {};
-    const flight::PluginSlot* slot = m.fault_plugin < slots_.size() ? &slots_[m.fault_plugin] : nullptr;
-    if (!slot) throw Error(fmt::format("the board reported a fault at tick {} without naming the plugin", in.tick));
-    return {m.fault, slot};
+    return result;
   }
 
   std::string describe_fault(const flight::TickResult& fault) const override {
-    const std::size_t i = std::size_t(fault.slot - slots_.data());
-    const scenario::PluginChoice& c = *choices()[i];
-    const std::string who = fmt::format("{} '{}' ({})", c.slot, c.plugin->descriptor->id, c.source.str());
-    if (fault.fault == flight::Fault::non_finite)
-      return fmt::format("{} produced NaN or Inf on the board; the run was stopped", who);
-    return fmt::format("{} failed on the board: {}", who,
-                       last_message_[i].empty() ? "it gave no reason" : last_message_[i]);
+    return lockstep_.describe_fault(fault);
   }
 
   std::vector<std::string> warnings() const override { return warnings_; }
-  const run::SignalTable& signals() const override { return signals_; }
-  uint32_t estimated_fields() const override { return estimated_fields_; }
+  const run::SignalTable& signals() const override { return lockstep_.signals(); }
+  uint32_t estimated_fields() const override { return lockstep_.identity().hello.estimated_fields; }
   // The station's own events go into the log as messages: the emergency stop and its tick.
   std::size_t message_count() const override { return station_messages_.size(); }
   std::vector<PluginMessage> messages() const override { return station_messages_; }
 
  private:
-  std::vector<const scenario::PluginChoice*> choices() const {
-    std::vector<const scenario::PluginChoice*> c = {&scenario_.guidance};
-    for (const scenario::PluginChoice& n : scenario_.navigation) c.push_back(&n);
-    c.push_back(&scenario_.controller);
-    if (scenario_.recovery_controller) c.push_back(&*scenario_.recovery_controller);
-    return c;
-  }
-
   // ---- commands ----
   void handle_commands(uint32_t tick) {
     if (interrupted_() && !stop_requested_) begin_stop("Ctrl-C", tick);
@@ -186,11 +146,11 @@ class LinkStation final : public StationBoard {
   // The board acks it (or refuses: not a controller, already flying) with the next frames.
   void select_controller(unsigned plugin) {
     requested_controller_ = plugin;
-    link_->send(link::SelectController{uint8_t(plugin)});
+    lockstep_.link().send(link::SelectController{uint8_t(plugin)});
   }
 
   void send_start(uint32_t tick) {
-    send(link::Start{});
+    lockstep_.link().send(link::Start{});
     start_sent_ = true;
     start_sent_at_ = Clock::now();
     events_.start_sent_before_tick = tick;
@@ -210,7 +170,7 @@ class LinkStation final : public StationBoard {
   }
 
   void send_stop(uint32_t tick) {
-    send(link::Stop{});
+    lockstep_.link().send(link::Stop{});
     last_stop_send_tick_ = tick;
     if (!events_.stop_sends++) {
       events_.stop_sent_before_tick = tick;
@@ -251,22 +211,6 @@ class LinkStation final : public StationBoard {
   }
 
   // ---- link ----
-  template <class Message>
-  bool send(const Message& m) {
-    if constexpr (std::is_same_v<Message, link::SensorFrame>) {
-      // What the board's decoder will say of it: a frame it would reject is never sent.
-      uint8_t wire[link::max_wire];
-      const std::size_t size = link::encode(m, wire, sizeof wire);
-      link::FrameReader reader;
-      bool got = false;
-      for (std::size_t i = 0; i < size; ++i) got = reader.push(wire[i]);
-      link::SensorFrame decoded;
-      if (!got || !link::decode(reader.frame(), decoded)) return false;
-    }
-    link_->send(m);
-    return true;
-  }
-
   void on_ack(const link::Ack& ack) {
     ++acks_;
     const bool accepted = ack.status == link::ack_status::accepted;
@@ -291,12 +235,10 @@ class LinkStation final : public StationBoard {
   }
 
   void on_text(const link::Text& text) {
-    const std::string who = text.plugin < slots_.size()
-                                ? fmt::format("{} '{}'", choices()[text.plugin]->slot, slots_[text.plugin].descriptor->id)
-                                : std::string("board");
+    const std::string who =
+        text.plugin < lockstep_.choices().size() ? lockstep_.plugin_name(text.plugin) : std::string("board");
     if (text.level >= GNC_LOG_WARNING && warnings_.size() < kept_warnings)
       warnings_.push_back(fmt::format("{}: {}", who, text.text));
-    if (text.plugin < last_message_.size() && text.level >= GNC_LOG_WARNING) last_message_[text.plugin] = text.text;
     text_to_hub(level_name(text.level), who, text.text);
   }
 
@@ -306,16 +248,12 @@ class LinkStation final : public StationBoard {
   }
 
   void boot(const firmware::BuiltImage& image) {
-    const firmware::BoardIdentity id = link_->boot(image, scenario_.file, slots_.size());
-    estimated_fields_ = id.hello.estimated_fields;
+    const firmware::BoardIdentity& id = lockstep_.boot(image);
     BoardInfo info;
     info.board = firmware::board_name(image.board);
     info.scenario = id.hello.scenario;
     info.image_id = id.hello.image_id;
     for (const link::PluginInfo& p : id.plugins) info.plugins.push_back({p.index, role_name(p.role), p.slot, p.id});
-    signals_.names = id.signal_names;
-    signals_.units = id.signal_units;
-    signals_.values.assign(id.signal_names.size(), 0.0f);
     for (std::size_t s = 0; s < id.signal_names.size(); ++s) info.signals.push_back({id.signal_names[s], id.signal_units[s]});
     info.channels = sample_channels(info.signals);
     info.rate = options_.rate;
@@ -327,21 +265,6 @@ class LinkStation final : public StationBoard {
     for (TextMessage& t : early_texts_) hub_->add_text(t.level, t.who, t.text, 0);
     early_texts_.clear();
     row_.resize(hub_->info().channels.size());
-  }
-
-  const link::MotorFrame& wait_for_motors(uint32_t tick) {
-    for (;;) {
-      const link::Frame& f = link_->next_frame(tick_timeout, "motor frame");
-      if (f.type != link::Type::motors) {
-        ++unexpected_;
-        continue;
-      }
-      if (!link::decode(f, motors_))
-        throw Error(fmt::format("the board's motor frame for tick {} was rejected: a NaN, an "
-                                "infinity or a value beyond the link's limits "
-                                "(firmware/core/link/messages.hpp); the run was stopped", tick));
-      if (motors_.tick == tick) return motors_;
-    }
   }
 
   void publish(const flight::TickInput& in, const link::MotorFrame& m) {
@@ -358,9 +281,9 @@ class LinkStation final : public StationBoard {
     for (float v : m.command.moment_B_N_m) *r++ = v;
     for (float v : m.motor_thrust_N) *r++ = v;
     for (uint16_t v : m.pulse_us) *r++ = v;
-    for (float v : signals_.values) *r++ = v;
+    for (float v : lockstep_.signals().values) *r++ = v;
     hub_->publish(row_.data());
-    const firmware::LinkCounts counts = link_->counts();
+    const firmware::LinkCounts counts = lockstep_.link().counts();
     const uint64_t late = pacer_.late();
     hub_->update([&](LiveState& live, LinkCounters& link) {
       live.tick = in.tick;
@@ -382,14 +305,9 @@ class LinkStation final : public StationBoard {
   const FlightOptions options_;
   std::function<bool()> interrupted_;
   Pacer pacer_;
-  bool feedback_truth_;
-  float calibration_s_;
   std::unique_ptr<Hub> hub_;
-  std::vector<flight::PluginSlot> slots_;
-  std::vector<std::string> last_message_, warnings_;
+  std::vector<std::string> warnings_;
   std::vector<TextMessage> early_texts_;
-  run::SignalTable signals_;
-  uint32_t estimated_fields_ = 0;
   std::vector<PluginMessage> station_messages_;
   StationEvents events_;
   bool start_sent_ = false, stop_requested_ = false;
@@ -402,8 +320,7 @@ class LinkStation final : public StationBoard {
   std::vector<double> row_;
   std::optional<unsigned> requested_controller_;
   uint64_t unexpected_ = 0, acks_ = 0;  // frames that are not motor frames (or do not decode); acks
-  link::MotorFrame motors_;
-  std::unique_ptr<firmware::BoardLink> link_;  // last: its handlers use the members above
+  firmware::Lockstep lockstep_;  // last: its handlers use the members above
 };
 
 }  // namespace
