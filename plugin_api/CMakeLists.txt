@@ -23,5 +23,5 @@ write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/gnclabConfigVersio
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/gnclabConfig.cmake"
   "${CMAKE_CURRENT_BINARY_DIR}/gnclabConfigVersion.cmake" cmake/gnclabPlugin.cmake
-  cmake/gnclabCheckExports.cmake cmake/gnclabFirmwareArchive.cmake
+  cmake/gnclabCheckExports.cmake cmake/gnclabFirmwareArchive.cmake cmake/gnclabEntrySymbols.cmake
   DESTINATION "${config_dir}")

@@ -258,7 +258,7 @@ function(_gnc_archive_command name target objects depends ld objcopy nm ar reade
             "-DOBJCOPY=${objcopy}" "-DNM=${nm}" "-DAR=${ar}" "-DREADELF=${readelf}"
             "-DOBJDUMP=${objdump}" "-DOUTPUT=${archive}" "-DINDEX=${index}"
             -P "${cmake_dir}/gnclabFirmwareArchive.cmake"
-    DEPENDS ${depends} "${cmake_dir}/gnclabFirmwareArchive.cmake"
+    DEPENDS ${depends} "${cmake_dir}/gnclabFirmwareArchive.cmake" "${cmake_dir}/gnclabEntrySymbols.cmake"
     COMMENT "Firmware archive ${name}.${target}.a"
     VERBATIM)
   set(${out} "${archive}" PARENT_SCOPE)

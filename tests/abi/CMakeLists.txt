@@ -9,3 +9,6 @@ add_test(NAME abi.one_source_built_at_1_0_and_1_1_flies_on_1_1
 # Both install into their own temporary prefix from the same build tree.
 set_tests_properties(abi.out_of_tree_plugin_is_found_and_flown abi.one_source_built_at_1_0_and_1_1_flies_on_1_1
   PROPERTIES RESOURCE_LOCK gnclab_install)
+# The build's entry-only check (gnclabEntrySymbols.cmake) accepts and refuses what it should.
+add_test(NAME abi.entry_only_check COMMAND "${CMAKE_COMMAND}"
+  "-DCHECK=${PROJECT_SOURCE_DIR}/plugin_api/cmake/gnclabEntrySymbols.cmake" -P "${CMAKE_CURRENT_SOURCE_DIR}/entry_symbols_check.cmake")
