@@ -17,23 +17,14 @@ if named=$(grep -rlF -e "$src" -e "$build" "$work/prefix"); then
 fi
 cp "$src/scenarios/demo/hover_waypoints.toml" "$work/demo.toml"
 
-# Hiding the trees needs a private mount namespace: root, and a kernel or container that allows
-# it. Where it cannot be had the test says SKIP (exit 77) with the reason, never a silent pass.
-if [ "$(id -u)" != 0 ]; then echo "SKIP: needs root for unshare -m (CI runs as root)"; exit 77; fi
-unshare -m sh -c 'mount --make-rprivate / && mount -t tmpfs none /mnt' 2>"$work/unshare.txt" ||
-  { echo "SKIP: no private mount namespace here: $(cat "$work/unshare.txt")"; exit 77; }
-# With the trees covered, anything still reaching into them fails.
-unshare -m bash -euo pipefail -c '
-  mount --make-rprivate /
-  mount -t tmpfs none "$1"
-  [ -d "$2" ] && mount -t tmpfs none "$2" || true
-  [ -z "$(ls -A "$1")" ] || { echo "the source tree is still visible"; exit 1; }
-  gnclab="$3/prefix/bin/gnclab"
-  cd "$3"
-  GNC_PLUGIN_PATH= "$gnclab" firmware sitl demo.toml --duration 5 -o sitl
-  grep -q "\"flown_by\": \"sitl\"" sitl/metrics.json
-  grep -q "\"outcome\": \"completed\"" sitl/metrics.json
-  GNC_PLUGIN_PATH= "$gnclab" firmware pil demo.toml --duration 2 -o pil
-  grep -q "\"outcome\": \"completed\"" pil/metrics.json
-' standalone "$src" "$build" "$work"
+# With the trees hidden (trees_hidden.sh), anything still reaching into them fails.
+cat > "$work/inside.sh" <<'INSIDE'
+gnclab="$PWD/prefix/bin/gnclab"
+GNC_PLUGIN_PATH= "$gnclab" firmware sitl demo.toml --duration 5 -o sitl
+grep -q "\"flown_by\": \"sitl\"" sitl/metrics.json
+grep -q "\"outcome\": \"completed\"" sitl/metrics.json
+GNC_PLUGIN_PATH= "$gnclab" firmware pil demo.toml --duration 2 -o pil
+grep -q "\"outcome\": \"completed\"" pil/metrics.json
+INSIDE
+bash "$src/tests/firmware/trees_hidden.sh" "$src" "$build" "$work" bash -euo pipefail inside.sh
 echo "the installed gnclab built and flew SITL and PIL images with the source and build trees hidden"

@@ -21,25 +21,17 @@ cp -r "$src/plugin_api/examples/hover_pd_c" "$src/plugin_api/examples/height_ab"
 cp "$src/tests/firmware/scenarios/out_of_tree.toml" "$src/tests/firmware/sitl_equals_host.sh" \
   "$src/tests/firmware/pil_tracks_sitl.py" "$work/"
 
-if [ "$(id -u)" != 0 ]; then echo "SKIP: needs root for unshare -m (CI runs as root)"; exit 77; fi
-unshare -m sh -c 'mount --make-rprivate / && mount -t tmpfs none /mnt' 2>"$work/unshare.txt" ||
-  { echo "SKIP: no private mount namespace here: $(cat "$work/unshare.txt")"; exit 77; }
-unshare -m bash -euo pipefail -c '
-  mount --make-rprivate /
-  mount -t tmpfs none "$1"
-  [ -d "$2" ] && mount -t tmpfs none "$2" || true
-  [ -z "$(ls -A "$1")" ] || { echo "the source tree is still visible"; exit 1; }
-  cd "$3"
-  gnclab="$3/prefix/bin/gnclab"
+cat > "$work/inside.sh" <<'INSIDE'
+  gnclab="$PWD/prefix/bin/gnclab"
   for example in hover_pd_c height_ab; do
-    cmake -S "$example" -B "build-$example" -G Ninja -DCMAKE_PREFIX_PATH="$3/prefix" \
+    cmake -S "$example" -B "build-$example" -G Ninja -DCMAKE_PREFIX_PATH="$PWD/prefix" \
       -DCMAKE_BUILD_TYPE=Release >/dev/null
     cmake --build "build-$example" >/dev/null
   done
   mkdir drop
   cp build-*/example_*.so build-*/example_*.manifest.json build-*/example_*.a drop/
   ls drop
-  export GNC_PLUGIN_PATH="$3/drop"
+  export GNC_PLUGIN_PATH="$PWD/drop"
 
   sh sitl_equals_host.sh "$gnclab" out_of_tree.toml out
   grep -q "\"outcome\": \"completed\"" out/sitl/metrics.json
@@ -58,5 +50,6 @@ unshare -m bash -euo pipefail -c '
   cmake --build build-height_ab --target example_height_ab >/dev/null
   cp build-height_ab/example_height_ab.so build-height_ab/example_height_ab.manifest.json drop/
   refused sitl "example.height_ab.: its host-sitl archive .*example_height_ab.host-sitl.a is stale"
-' out_of_tree "$src" "$build" "$work"
+INSIDE
+bash "$src/tests/firmware/trees_hidden.sh" "$src" "$build" "$work" bash -euo pipefail inside.sh
 echo "out-of-tree C and C++ plugins built against the installed prefix flew in gnclab run, SITL and PIL"
