@@ -31,21 +31,9 @@
 // --screenshot FILE.png after a REPORT.html, that page is also saved as a picture to look at.
 import fs from "node:fs";
 import path from "node:path";
-import {createRequire} from "node:module";
 import {fileURLToPath, pathToFileURL} from "node:url";
+import {launchBrowser} from "../../third_party/browser/launch.mjs";
 
-// puppeteer-core as third_party/browser installs it (npm ci from its lock file), found by Node's
-// own resolution from that folder.
-const here = path.dirname(fileURLToPath(import.meta.url));
-const browserFolder = path.join(here, "../../third_party/browser");
-let driver;
-try {
-  driver = createRequire(path.join(browserFolder, "package.json")).resolve("puppeteer-core");
-} catch {
-  console.log(`FAIL: puppeteer-core is not installed in ${path.resolve(browserFolder)}: run third_party/setup.sh`);
-  process.exit(1);
-}
-const {default: puppeteer} = await import(pathToFileURL(driver).href);
 
 const problems = [];
 const problem = (page, text) => problems.push(`${path.basename(path.dirname(page))}/${path.basename(page)}: ${text}`);
@@ -70,15 +58,7 @@ function readCsv(file) {
   return rows.map(r => Object.fromEntries(split(r).map((v, i) => [names[i], v])));
 }
 
-const browser = await puppeteer.launch({
-  executablePath: "/usr/bin/chromium",
-  headless: true,
-  // The flags known to work as root on a machine without network or D-Bus.
-  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync"],
-  timeout: 300000,
-  protocolTimeout: 300000,
-});
+const browser = await launchBrowser();
 
 // Opens a report and waits until page.js has drawn every chart (or failed).
 async function open(file) {

@@ -6,20 +6,9 @@
 // the board acknowledges it; pause freezes the plot. Saves OUT_DIR/station.png during the flight.
 import http from "node:http";
 import path from "node:path";
-import {createRequire} from "node:module";
-import {fileURLToPath, pathToFileURL} from "node:url";
+import {launchBrowser} from "../../third_party/browser/launch.mjs";
 
 const [url, out] = process.argv.slice(2);
-const here = path.dirname(fileURLToPath(import.meta.url));
-const browserFolder = path.join(here, "../../third_party/browser");
-let driver;
-try {
-  driver = createRequire(path.join(browserFolder, "package.json")).resolve("puppeteer-core");
-} catch {
-  console.log(`FAIL: puppeteer-core is not installed in ${path.resolve(browserFolder)}: run third_party/setup.sh`);
-  process.exit(1);
-}
-const {default: puppeteer} = await import(pathToFileURL(driver).href);
 const fail = text => { console.log(`FAIL: ${text}`); process.exit(1); };
 const u = new URL(url);
 const token = u.searchParams.get("token");
@@ -53,12 +42,7 @@ for (const [what, target, headers] of refusals) {
   console.log(`${what}: 403 ${r.body.trim()}`);
 }
 
-const browser = await puppeteer.launch({
-  executablePath: "/usr/bin/chromium", headless: true,
-  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync"],
-  timeout: 300000, protocolTimeout: 300000,
-});
+const browser = await launchBrowser();
 const console_errors = [];
 try {
   const page = await browser.newPage();
