@@ -55,8 +55,10 @@ class BoardLink {
     uint8_t wire[link::max_wire];
     const std::size_t size = link::encode(m, wire, sizeof wire);
     if (!size) throw Error("internal error: a link frame did not fit");
-    process_->write(wire, size);
+    send_wire(wire, size);
   }
+  // A frame already encoded (link::encode).
+  void send_wire(const uint8_t* wire, std::size_t size) { process_->write(wire, size); }
 
   // The next frame that is neither text nor ack (those go to the handlers). Throws gnc::Error
   // when none comes within `timeout` (naming `waiting_for`) or the board speaks another

@@ -44,7 +44,7 @@ const BoardIdentity& Lockstep::boot(const BuiltImage& image) {
   return identity_;
 }
 
-link::SensorFrame Lockstep::sensor_frame(const flight::TickInput& in) const {
+void Lockstep::send_sensors(const flight::TickInput& in) {
   link::SensorFrame frame;
   frame.tick = in.tick;
   frame.time_s = in.time_s;
@@ -53,7 +53,7 @@ link::SensorFrame Lockstep::sensor_frame(const flight::TickInput& in) const {
   // link spends most of its time on bytes from the host.
   frame.has_truth = feedback_truth_ && in.time_s >= calibration_s_;
   if (frame.has_truth) frame.truth = *in.truth;
-  // What the board's decoder will say of it: a frame it would reject is never sent.
+  // What the board's decoder will say of the frame's bytes: a frame it would reject is never sent.
   uint8_t wire[link::max_wire];
   const std::size_t size = link::encode(frame, wire, sizeof wire);
   link::FrameReader reader;
@@ -64,7 +64,7 @@ link::SensorFrame Lockstep::sensor_frame(const flight::TickInput& in) const {
     throw Error(fmt::format("t = {:.4f} s: the simulated sensor readings or truth hold a NaN or a value beyond "
                             "what the link carries (firmware/core/link/messages.hpp limits); the board would "
                             "take the tick as a missed sample, so the run was stopped", in.time_s));
-  return frame;
+  link_.send_wire(wire, size);
 }
 
 void Lockstep::decode_motors(const link::Frame& frame, uint32_t tick) {

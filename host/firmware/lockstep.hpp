@@ -35,7 +35,7 @@ class Lockstep {
   // frame is rejected or names no plugin for its fault.
   template <class OnOther>
   flight::TickResult tick(const flight::TickInput& in, flight::TickOutput& out, OnOther&& on_other) {
-    link_.send(sensor_frame(in));
+    send_sensors(in);
     for (;;) {
       const link::Frame& f = link_.next_frame(tick_timeout, "motor frame");
       if (f.type != link::Type::motors) {
@@ -57,7 +57,7 @@ class Lockstep {
   BoardLink& link() { return link_; }
 
  private:
-  link::SensorFrame sensor_frame(const flight::TickInput& in) const;
+  void send_sensors(const flight::TickInput& in);
   void decode_motors(const link::Frame& frame, uint32_t tick);
   flight::TickResult apply_motors(uint32_t tick, flight::TickOutput& out);
 
