@@ -49,6 +49,7 @@ void Firmware::send_hello() {
   hello.plugin_count = uint8_t(image_.plugin_count);
   hello.signal_count = uint8_t(registry_.signal_count());
   hello.active_controller = active_index_;
+  hello.rate_hz = image_.flight.rate_hz;
   std::size_t i = 0;
   for (; image_.scenario_name[i] && i + 1 < sizeof hello.scenario; ++i)
     hello.scenario[i] = image_.scenario_name[i];
@@ -144,6 +145,12 @@ void Firmware::handle(const link::Frame& frame) {
       if (!link::decode(frame, m)) return;
       telemetry_every_ = m.every_ticks;
       telemetry_mask_ = m.signal_mask;
+      return acknowledge(frame.type, link::ack_status::accepted);
+    }
+    case link::Type::identify: {
+      link::Identify m;
+      if (!link::decode(frame, m)) return;
+      send_hello();  // (the hello's state and active controller are the current ones)
       return acknowledge(frame.type, link::ack_status::accepted);
     }
     default:

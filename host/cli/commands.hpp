@@ -51,6 +51,8 @@ Action add_station_command(CLI::App& gnclab);
 extern const CLI::Validator non_negative_integer;
 // A finite number of seconds > 0 and at most `max_s`.
 CLI::Validator seconds_up_to(double max_s);
+// A pacing rate: simulated seconds per wall second, > 0 and <= 1e6.
+extern const CLI::Validator pacing_rate;
 
 // The registry over the default folders (built-in, GNC_PLUGIN_PATH).
 plugins::Registry default_registry();

@@ -8,6 +8,7 @@
 #include "common/error.hpp"
 #include "common/text_file.hpp"
 #include "firmware/board_computer.hpp"
+#include "firmware/bridge.hpp"
 #include "firmware/image_build.hpp"
 #include "run/flight_computer.hpp"
 #include "run/log_files.hpp"
@@ -35,6 +36,20 @@ scenario fingerprint must be SCENARIO's, or the flight is refused.
 Exit codes: 0 success, 1 bad input, a failed build or an image over its budget, 2 bad command
 line, 3 the flight ended early.)";
 
+constexpr const char* bridge_footer = R"(Flies SCENARIO with its sitl (or --board qemu-an386) image in the simulator's loop, paced to
+the wall clock (--rate), and bridges the board's link to a ground station as a real board's
+serial line would carry it: over TCP (--tcp ADDR:PORT; port 0 picks one; one station at a
+time) or a pseudo-terminal (--pty PATH: PATH becomes a link to its device). The station sees
+the board's hello (after it sends identify), telemetry, text and acks; its start, stop,
+select_controller, configure_telemetry and identify reach the board; sensor frames from the
+ground are refused. --baud limits the line as a UART would (8N1, a 1 KB transmit buffer;
+frames beyond it dropped whole). The board waits for start from the station after calibration;
+the flight ends at the scenario's duration, with or without a station.
+  gnclab firmware bridge scenarios/demo/hover_waypoints.toml --tcp 127.0.0.1:5760
+  gnclab station --connect 127.0.0.1:5760
+Writes DIR/log.ulg (every tick, as gnclab firmware sitl), DIR/metrics.json and DIR/board.log;
+default DIR: out/<scenario>-bridge.)";
+
 
 namespace {
 
@@ -47,6 +62,10 @@ struct FirmwareArgs {
   std::optional<double> duration_s;
   std::optional<fs::path> image;
   firmware::BoardOptions board_options;
+  // bridge
+  std::optional<std::string> tcp;
+  std::optional<fs::path> pty;
+  firmware::BridgeOptions bridge;
 };
 
 // The folder name a scenario's outputs go under: the file's stem, and the variant's folder.
@@ -126,10 +145,45 @@ int fly(const FirmwareArgs& a, const OneRun& one) {
 }
 
 
+int bridge(const FirmwareArgs& a, const OneRun& one) {
+  scenario::Scenario sc = one.scenario;
+  if (a.duration_s) sc.simulation.duration_s = *a.duration_s;
+  const fs::path out = a.output.empty() ? default_folder(a, one, "-bridge") : a.output;
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw Error(fmt::format("cannot create the output folder '{}': {}; choose another with -o", out.string(), ec.message()));
+  fs::remove(out / "metrics.json", ec);
+  write_text_file(out / "scenario.toml", sc.text);
+  const firmware::Board board_kind = a.board.value_or(firmware::Board::sitl);
+  const std::unique_ptr<firmware::Uplink> uplink = a.tcp ? firmware::listen_tcp(*a.tcp) : firmware::open_pty(*a.pty);
+  const firmware::BuiltImage image = a.image ? firmware::prebuilt_image(sc, board_kind, *a.image)
+                                             : build_with_progress(sc, board_kind, out / "image");
+  const std::unique_ptr<firmware::BridgedBoard> board = firmware::start_bridge(sc, image, out, *uplink, a.bridge);
+  const run::RunLogFiles logs(sc, out, sc.output.log, one.variant);
+  // Tests and scripts read the address from this line.
+  fmt::print("gnclab firmware bridge: {} on the {} board, rate {}x{}, link at {}\n", sc.name,
+             firmware::board_name(board_kind), a.bridge.rate,
+             a.bridge.baud ? fmt::format(", {} baud", a.bridge.baud) : "", uplink->describe());
+  std::fflush(stdout);
+  const run::RunResult result = run::simulate(sc, logs.logs(), *board);
+  const firmware::BridgeCounts c = board->counts();
+  fmt::print("{} (bridge): {} after {:.3f} s ({} flight ticks); to the ground {} frames, {} dropped; {} commands "
+             "from it, {} refused\n", sc.name, run::status_name(result.status), result.end_time_s, result.ticks,
+             c.frames_up, c.frames_dropped, c.commands, c.refused);
+  write_metrics_json(out / "metrics.json", sc, result, board_kind == firmware::Board::sitl ? "sitl" : "pil");
+  fmt::print("wrote {}\n", out.string());
+  if (result.status != run::RunStatus::completed) {
+    fmt::print(stderr, "gnclab: the flight ended early: {}\n", result.message);
+    return exit_codes::run_stopped;
+  }
+  return exit_codes::ok;
+}
+
 int firmware(const FirmwareArgs& a) {
   plugins::Registry registry = default_registry();
   const OneRun one = select_run(a.scenario, a.variant, a.seed, registry);
   print_scenario_warnings(one.scenario);
+  if (a.action == "bridge") return bridge(a, one);
   return a.action == "build" ? build(a, one) : fly(a, one);
 }
 
@@ -182,9 +236,36 @@ Action add_firmware_command(CLI::App& gnclab) {
                   "the same at the decimation the nano33ble's 115200-baud UART allows for the board's signals");
     fly->footer(fly_footer);
   }
-  return [a, cmd, board] {
+  CLI::App* bridge = cmd->add_subcommand("bridge", "fly SCENARIO's image in the simulator's loop, paced to the wall "
+                                                   "clock, its link to a ground station over TCP or a pseudo-terminal");
+  add_common(bridge);
+  auto bridge_board = std::make_shared<std::string>("sitl");
+  bridge->add_option("--board", *bridge_board, "sitl (default) or qemu-an386")
+      ->type_name("BOARD")
+      ->check(CLI::IsMember({"sitl", "qemu-an386"}));
+  CLI::Option* tcp = bridge->add_option("--tcp", a->tcp, "serve the board's link on ADDR:PORT (port 0: a free one)")
+                         ->type_name("ADDR:PORT");
+  bridge->add_option("--pty", a->pty, "serve it on a pseudo-terminal, PATH a link to its device")
+      ->type_name("PATH")
+      ->excludes(tcp);
+  bridge->add_option("--rate", a->bridge.rate, "simulated seconds per wall second (default 1: real time)")
+      ->type_name("R")
+      ->check(pacing_rate);
+  bridge->add_option("--baud", a->bridge.baud, "limit the line to N baud as a UART (default: unlimited)")
+      ->type_name("N")
+      ->check(CLI::Range(1200, 10000000));
+  bridge->add_option("--duration", a->duration_s, "fly only the first S seconds")
+      ->type_name("S")
+      ->check(seconds_up_to(scenario::max_duration_s));
+  bridge->add_option("--image", a->image, "fly the image built before in IMAGE_DIR")->type_name("IMAGE_DIR");
+  bridge->footer(bridge_footer);
+  return [a, cmd, board, bridge_board] {
     a->action = cmd->get_subcommands().front()->get_name();
     if (a->action == "build") a->board = firmware::board_from_name(*board);
+    if (a->action == "bridge") {
+      if (!a->tcp && !a->pty) throw UsageError{"gnclab firmware bridge: give where the link goes: --tcp ADDR:PORT or --pty PATH"};
+      a->board = firmware::board_from_name(*bridge_board);
+    }
     return firmware(*a);
   };
 }

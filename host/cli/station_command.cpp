@@ -19,7 +19,10 @@
 #include "station/access.hpp"
 #include "station/events_file.hpp"
 #include "station/server.hpp"
+#include "station/remote_board.hpp"
 #include "station/station_board.hpp"
+#include "firmware/byte_stream.hpp"
+#include "firmware/link_budget.hpp"
 
 namespace gnc::cli {
 
@@ -61,6 +64,11 @@ struct StationArgs {
   std::optional<uint32_t> start_at_tick;
   std::optional<std::string> controller;
   bool exit_when_done = false;
+  // a free-running board
+  std::optional<std::string> serial, connect;
+  uint32_t baud = firmware::nano33ble_baud;
+  std::optional<uint32_t> telemetry;
+  uint32_t lost_after = 20;
 };
 
 // The board (the SITL program or QEMU) inherits an ignored SIGINT: Ctrl-C on the terminal reaches the whole process
@@ -141,7 +149,8 @@ int station_main(const StationArgs& a) {
     live.end_summary = summary;
   });
   write_metrics_json(out / "metrics.json", sc, result, a.board == firmware::Board::sitl ? "sitl" : "pil");
-  station::write_events_file(out / "station.json", events, board->hub().live(), board->hub().info());
+  station::write_events_file(out / "station.json", events, board->hub().live(), board->hub().link_counters(),
+                             board->hub().info());
   fmt::print("{} (station): {}\n", sc.name, summary);
   for (const std::string& w : board->warnings()) fmt::print(stderr, "gnclab: warning: {}\n", w);
   fmt::print("wrote {}\n", out.string());
@@ -156,6 +165,75 @@ int station_main(const StationArgs& a) {
   if (stopped_by_ctrl_c) return 128 + interrupts->signal();  // 130 for Ctrl-C, 143 for SIGTERM
   if (result.status != run::RunStatus::completed) {
     fmt::print(stderr, "gnclab: the flight ended early: {}\n", result.message);
+    return exit_codes::run_stopped;
+  }
+  return exit_codes::ok;
+}
+
+// A board that flies on its own: a serial port or a TCP bridge.
+int remote_main(const StationArgs& a) {
+  station::check_listen_address(a.listen);
+  const fs::path out = !a.output.empty() ? a.output : fs::path("out") / "station";
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw Error(fmt::format("cannot create the output folder '{}': {}; choose another with -o", out.string(), ec.message()));
+  fs::remove(out / "station.json", ec);
+  station::RemoteOptions options;
+  if (a.serial) {
+    // Opened once here: a missing device or one in use is the user's to fix, not to retry.
+    auto first = std::make_shared<std::unique_ptr<firmware::ByteStream>>(firmware::open_serial(*a.serial, a.baud));
+    options.open = [first, device = *a.serial, baud = a.baud]() -> std::unique_ptr<firmware::ByteStream> {
+      if (*first) return std::move(*first);
+      try {
+        return firmware::open_serial(device, baud);
+      } catch (const Error& e) {
+        throw firmware::LinkClosed(e.what());  // unplugged: retried until it is back
+      }
+    };
+    options.link = fmt::format("serial {} at {} baud", *a.serial, a.baud);
+    options.link_bytes_per_s = a.baud / 10.0;
+  } else {
+    firmware::parse_host_port(*a.connect, "--connect");
+    options.open = [where = *a.connect] { return firmware::connect_tcp(where, 2s); };
+    options.link = "tcp " + *a.connect;
+  }
+  options.telemetry_every_ticks = a.telemetry;
+  options.start_at_tick = a.start_at_tick;
+  options.controller_slot = a.controller;
+  options.exit_when_done = a.exit_when_done;
+  options.lost_after_frames = a.lost_after;
+  compare::InterruptRequests interrupts;
+  auto interrupted = [&interrupts] { return interrupts.signal() != 0; };
+  station::RemoteBoard board(options, out, interrupted);
+  const station::Hub& hub = board.hub();
+  const station::LiveState at_start = hub.live();
+  station::Server server(board.hub(), a.listen, a.port, station::random_token());
+  fmt::print("gnclab station: {} on the {} board over the {} ({} plugins), telemetry every {} ticks; open\n  {}\n",
+             hub.info().scenario, hub.info().board, options.link, hub.info().plugins.size(),
+             at_start.telemetry_every_ticks, server.url());
+  fmt::print("the board flies on its own: start it from the page{}; Ctrl-C sends the emergency stop\n",
+             a.start_at_tick ? fmt::format(" (or at tick {})", *a.start_at_tick) : "");
+  std::fflush(stdout);
+  const station::RemoteResult r = board.run();
+  const station::LiveState live = hub.live();
+  const std::string summary = fmt::format(
+      "board {} at tick {}; telemetry {} frames, {} missed; link lost {}x, reconnected {}x{}", live.state, live.tick,
+      r.telemetry.frames, r.telemetry.missed, r.link_losses, r.reconnects,
+      r.events.stop_sends ? fmt::format("; emergency stop ({}) {}", r.events.stop_source,
+                                        r.events.stop_acknowledged ? "acknowledged" : "NOT acknowledged")
+                          : "");
+  board.hub().update([&](station::LiveState& l, station::LinkCounters&) {
+    l.ended = true;
+    l.end_summary = summary;
+  });
+  station::write_events_file(out / "station.json", r.events, live, hub.link_counters(), hub.info());
+  fmt::print("{} (station): {}\n", hub.info().scenario, summary);
+  for (const fs::path& rec : r.recordings) fmt::print("wrote {}\n", rec.string());
+  std::fflush(stdout);
+  if (a.exit_when_done) std::this_thread::sleep_for(1s);  // the pages' last update shows the end
+  if (r.interrupted) return 128 + interrupts.signal();
+  if (r.events.stop_sends && !r.events.stop_acknowledged) {
+    fmt::print(stderr, "gnclab: the board did not acknowledge the emergency stop: check it is powered off\n");
     return exit_codes::run_stopped;
   }
   return exit_codes::ok;
@@ -186,19 +264,7 @@ Action add_station_command(CLI::App& gnclab) {
       ->type_name("IMAGE_DIR");
   cmd->add_option("--rate", a->rate, "simulated seconds per wall second (default 1: real time)")
       ->type_name("R")
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            double r = 0;
-            try {
-              std::size_t used = 0;
-              r = std::stod(text, &used);
-              if (used != text.size()) r = 0;
-            } catch (...) {
-              r = 0;
-            }
-            return r > 0 && r <= 1e6 ? "" : fmt::format("--rate '{}': give a number > 0 and <= 1e6 (1 = real time)", text);
-          },
-          "", "rate"));
+      ->check(pacing_rate);
   cmd->add_option("--port", a->port, "TCP port to serve on (default 0: a free one)")->type_name("N");
   cmd->add_option("--listen", a->listen, "address to listen on (default 127.0.0.1; 0.0.0.0: every interface)")
       ->type_name("ADDR");
@@ -208,10 +274,34 @@ Action add_station_command(CLI::App& gnclab) {
   cmd->add_option("--controller", a->controller, "fly with the controller in SLOT (controller or recovery_controller) "
                                                  "instead of the page's choice: selected on the board before flight")
       ->type_name("SLOT");
-  cmd->add_flag("--exit-when-done", a->exit_when_done, "exit when the flight ends instead of serving the page until Ctrl-C");
+  cmd->add_flag("--exit-when-done", a->exit_when_done, "exit when the flight ends (a free-running board: when it reports "
+                                                       "shutdown) instead of serving the page until Ctrl-C");
+  CLI::Option* serial = cmd->add_option("--serial", a->serial, "a board that flies on its own, on serial DEVICE")
+                            ->type_name("DEVICE")
+                            ->excludes(sitl)
+                            ->excludes(pil);
+  cmd->add_option("--baud", a->baud, fmt::format("the serial line's speed (default {}, the nano33ble's)", firmware::nano33ble_baud))
+      ->type_name("N")
+      ->check(CLI::Range(1200, 10000000));
+  CLI::Option* connect = cmd->add_option("--connect", a->connect, "a board that flies on its own, bridged to TCP at HOST:PORT "
+                                                                  "(gnclab firmware bridge, or a serial-to-TCP bridge)")
+                             ->type_name("HOST:PORT")
+                             ->excludes(sitl)
+                             ->excludes(pil)
+                             ->excludes(serial);
+  cmd->add_option("--telemetry", a->telemetry, "a free-running board's telemetry: one frame every N flight ticks "
+                                               "(default: the fewest the line carries in 75 % of its bytes)")
+      ->type_name("N")
+      ->check(CLI::Range(1u, station::Hub::max_telemetry_every_ticks));
+  cmd->add_option("--lost-after", a->lost_after, "a free-running board's link is lost after N telemetry periods "
+                                                 "without a frame (default 20)")
+      ->type_name("N")
+      ->check(CLI::Range(2, 100000));
   cmd->footer(station_footer);
-  return [a, sitl, pil, pil_scenario] {
-    if (!*sitl && !*pil) throw UsageError{"give the board: --sitl SCENARIO or --pil SCENARIO"};
+  return [a, sitl, pil, pil_scenario, serial, connect] {
+    if (*serial || *connect) return remote_main(*a);
+    if (!*sitl && !*pil)
+      throw UsageError{"give the board: --sitl SCENARIO, --pil SCENARIO, --serial DEVICE or --connect HOST:PORT"};
     if (*pil) {
       a->scenario = *pil_scenario;
       a->board = firmware::Board::qemu_an386;

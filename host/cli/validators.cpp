@@ -29,4 +29,14 @@ CLI::Validator seconds_up_to(double max_s) {
       "", "seconds");
 }
 
+const CLI::Validator pacing_rate(
+    [](std::string& text) -> std::string {
+      double r = 0;
+      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), r);
+      if (text.empty() || error != std::errc{} || end != text.data() + text.size() || !(r > 0 && r <= 1e6))
+        return fmt::format("--rate '{}': give a number > 0 and <= 1e6 (1 = real time)", text);
+      return {};
+    },
+    "", "rate");
+
 }  // namespace gnc::cli

@@ -21,25 +21,36 @@ std::vector<std::string> qemu_command(const fs::path& elf, const fs::path& semih
           "-kernel", elf.string()};
 }
 
-BoardLink::BoardLink(const BuiltImage& image, const fs::path& logs, LinkHandlers handlers)
-    : handlers_(std::move(handlers)) {
-  if (!handlers_.on_text) handlers_.on_text = [](const link::Text&) {};
-  if (!handlers_.on_ack)
-    handlers_.on_ack = [](const link::Ack& ack) {
+namespace {
+
+LinkHandlers with_defaults(LinkHandlers handlers) {
+  if (!handlers.on_text) handlers.on_text = [](const link::Text&) {};
+  if (!handlers.on_ack)
+    handlers.on_ack = [](const link::Ack& ack) {
       if (ack.status != link::ack_status::accepted)
         throw Error(fmt::format("the board refused command 0x{:02x} (status {})", unsigned(ack.command), ack.status));
     };
+  return handlers;
+}
+
+}  // namespace
+
+BoardLink::BoardLink(std::unique_ptr<ByteStream> stream, LinkHandlers handlers)
+    : stream_(std::move(stream)), handlers_(with_defaults(std::move(handlers))) {}
+
+BoardLink::BoardLink(const BuiltImage& image, const fs::path& logs, LinkHandlers handlers)
+    : handlers_(with_defaults(std::move(handlers))) {
   std::error_code ec;
   fs::create_directories(logs, ec);
-  const fs::path log = logs / "board.log";
-  std::ofstream(log, std::ios::trunc);
+  log_ = logs / "board.log";
+  std::ofstream(log_, std::ios::trunc);
   if (image.board == Board::sitl) {
-    process_ = std::make_unique<ChildProcess>(std::vector<std::string>{image.executable.string()}, log);
+    stream_ = std::make_unique<ChildProcess>(std::vector<std::string>{image.executable.string()}, log_);
   } else {
     if (find_program("qemu-system-arm").empty())
       throw Error("'qemu-system-arm' is not on PATH; processor-in-the-loop needs it: install "
                   "qemu-system-arm (third_party/setup.sh installs everything gnclab needs)");
-    process_ = std::make_unique<ChildProcess>(qemu_command(image.executable, logs / "semihosting.log"), log);
+    stream_ = std::make_unique<ChildProcess>(qemu_command(image.executable, logs / "semihosting.log"), log_);
   }
 }
 
@@ -78,7 +89,7 @@ const link::Frame* BoardLink::poll(std::chrono::milliseconds timeout) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left <= 0ms) return nullptr;
     at_ = 0;
-    got_ = process_->read(buffer_, sizeof buffer_, left);
+    got_ = stream_->read(buffer_, sizeof buffer_, left);
     counts_.bytes += got_;
   }
 }
@@ -89,8 +100,11 @@ const link::Frame& BoardLink::next_frame(std::chrono::milliseconds timeout, cons
     throw Error(fmt::format("the board speaks link protocol version {}, this gnclab {}: rebuild the image "
                             "with this gnclab (gnclab firmware build)", reader_.other_version(),
                             link::protocol_version));
-  throw Error(fmt::format("the board sent no {} within {} s; see {}", waiting_for, timeout.count() / 1000,
-                          process_->log().string()));
+  if (log_.empty())
+    throw Error(fmt::format("the board sent no {} within {:g} s over the {}", waiting_for, timeout.count() / 1000.0,
+                            stream_->describe()));
+  throw Error(fmt::format("the board sent no {} within {:g} s; see {}", waiting_for, timeout.count() / 1000.0,
+                          log_.string()));
 }
 
 LinkCounts BoardLink::counts() const {
@@ -99,9 +113,31 @@ LinkCounts BoardLink::counts() const {
   return c;
 }
 
-BoardIdentity BoardLink::boot(const BuiltImage& image, const fs::path& scenario_file, std::size_t plugin_count) {
+BoardIdentity BoardLink::identity(std::chrono::milliseconds timeout) {
   BoardIdentity id;
-  link::Hello& hello = id.hello;
+  while (!link::decode(next_frame(timeout, "hello"), id.hello)) {
+  }
+  read_lists(id, timeout);
+  return id;
+}
+
+void BoardLink::read_lists(BoardIdentity& id, std::chrono::milliseconds timeout) {
+  link::PluginInfo plugin;
+  while (id.plugins.size() < id.hello.plugin_count)
+    if (link::decode(next_frame(timeout, "plugin list"), plugin) && plugin.index == id.plugins.size())
+      id.plugins.push_back(plugin);
+  link::SignalInfo signal;
+  while (id.signal_names.size() < id.hello.signal_count) {
+    if (!link::decode(next_frame(timeout, "signal list"), signal) || signal.index != id.signal_names.size())
+      continue;
+    id.signal_names.emplace_back(signal.name);
+    id.signal_units.emplace_back(signal.unit);
+  }
+  booted_ = true;
+}
+
+BoardIdentity BoardLink::boot(const BuiltImage& image, const fs::path& scenario_file, std::size_t plugin_count) {
+  link::Hello hello;
   try {
     while (!link::decode(next_frame(board_boot_timeout, "hello"), hello)) {
     }
@@ -110,6 +146,8 @@ BoardIdentity BoardLink::boot(const BuiltImage& image, const fs::path& scenario_
       throw Error(fmt::format("{}: the board did not boot: {}", scenario_file.string(), boot_error_));
     throw;
   }
+  BoardIdentity id;
+  id.hello = hello;
   const link::BoardId expected = image.board == Board::sitl ? link::BoardId::sitl : link::BoardId::qemu_an386;
   if (hello.board != uint8_t(expected))
     throw Error(fmt::format("the image answers as board {} where {} was started; rebuild it", hello.board,
@@ -118,18 +156,7 @@ BoardIdentity BoardLink::boot(const BuiltImage& image, const fs::path& scenario_
     throw Error(fmt::format("the board runs image {:08x} but {} generates {:08x}; rebuild it with gnclab "
                             "firmware build", hello.image_id, scenario_file.string(), image.generated.image_id));
   if (hello.plugin_count != plugin_count) throw Error("the board's plugins are not the scenario's; rebuild the image");
-  link::PluginInfo plugin;
-  while (id.plugins.size() < hello.plugin_count)
-    if (link::decode(next_frame(board_boot_timeout, "plugin list"), plugin) && plugin.index == id.plugins.size())
-      id.plugins.push_back(plugin);
-  link::SignalInfo signal;
-  while (id.signal_names.size() < hello.signal_count) {
-    if (!link::decode(next_frame(board_boot_timeout, "signal list"), signal) || signal.index != id.signal_names.size())
-      continue;
-    id.signal_names.emplace_back(signal.name);
-    id.signal_units.emplace_back(signal.unit);
-  }
-  booted_ = true;
+  read_lists(id, board_boot_timeout);
   return id;
 }
 

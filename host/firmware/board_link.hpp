@@ -1,7 +1,8 @@
 // The host's end of a board's link: the board's process (the SITL program, or the Cortex-M4F
-// image under QEMU) with the link on its stdin/stdout, frames out and in, and the boot
+// image under QEMU) with the link on its stdin/stdout, or any byte stream to a board that flies
+// on its own (byte_stream.hpp: a serial port, a TCP bridge); frames out and in, and the boot
 // handshake (hello, then each plugin's and signal's info), checked against the image the host
-// built. Text frames go to a handler; acks are checked on the way.
+// built when it built one. Text frames go to a handler; acks are checked on the way.
 #pragma once
 
 #include <chrono>
@@ -49,6 +50,8 @@ class BoardLink {
   // Starts `image`; the board's stderr and QEMU's messages go to <log_folder>/board.log (a
   // PIL board's semihosting output to semihosting.log). Throws gnc::Error when it cannot start.
   BoardLink(const BuiltImage& image, const std::filesystem::path& log_folder, LinkHandlers handlers);
+  // A board already running at the other end of `stream`.
+  BoardLink(std::unique_ptr<ByteStream> stream, LinkHandlers handlers);
 
   template <class Message>
   void send(const Message& m) {
@@ -58,7 +61,7 @@ class BoardLink {
     send_wire(wire, size);
   }
   // A frame already encoded (link::encode).
-  void send_wire(const uint8_t* wire, std::size_t size) { process_->write(wire, size); }
+  void send_wire(const uint8_t* wire, std::size_t size) { stream_->write(wire, size); }
 
   // The next frame that is neither text nor ack (those go to the handlers). Throws gnc::Error
   // when none comes within `timeout` (naming `waiting_for`) or the board speaks another
@@ -75,14 +78,20 @@ class BoardLink {
   // reason (its last error text) when it does not boot.
   BoardIdentity boot(const BuiltImage& image, const std::filesystem::path& scenario_file,
                      std::size_t plugin_count);
+  // The hello and lists as they come, each within `timeout` (after a link::Identify, or at
+  // boot); frames of other types meanwhile are passed over. Throws gnc::Error as next_frame.
+  BoardIdentity identity(std::chrono::milliseconds timeout);
 
-  const std::filesystem::path& log() const { return process_->log(); }
+  const ByteStream& stream() const { return *stream_; }
 
  private:
   // The next frame already received that is neither text nor ack; nullptr when none is.
   const link::Frame* take_buffered();
+  // The plugin and signal lists after `id.hello`.
+  void read_lists(BoardIdentity& id, std::chrono::milliseconds timeout);
 
-  std::unique_ptr<ChildProcess> process_;
+  std::unique_ptr<ByteStream> stream_;
+  std::filesystem::path log_;  // the board process's output, if it is one
   LinkHandlers handlers_;
   LinkCounts counts_;
   std::string boot_error_;  // the last error text before the board booted

@@ -108,7 +108,7 @@ void ChildProcess::write(const uint8_t* data, std::size_t size) {
     const ssize_t n = ::write(to_child_, data, size);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0)
-      throw Error(fmt::format("the board process stopped reading its link ({}); see {}",
+      throw LinkClosed(fmt::format("the board process stopped reading its link ({}); see {}",
                               std::strerror(errno), log_.string()));
     data += n;
     size -= std::size_t(n);
@@ -126,10 +126,12 @@ std::size_t ChildProcess::read(uint8_t* data, std::size_t capacity,
   do n = ::read(from_child_, data, capacity);
   while (n < 0 && errno == EINTR);
   if (n <= 0)
-    throw Error(fmt::format("the board process closed its link (it exited); its output ends "
+    throw LinkClosed(fmt::format("the board process closed its link (it exited); its output ends "
                             "with:\n{}", tail_of(log_, 10)));
   return std::size_t(n);
 }
+
+std::string ChildProcess::describe() const { return "the board process"; }
 
 std::string tail_of(const fs::path& file, std::size_t lines) {
   std::ifstream in(file);

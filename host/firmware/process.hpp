@@ -10,6 +10,8 @@
 #include <sys/types.h>
 #include <vector>
 
+#include "firmware/byte_stream.hpp"
+
 namespace gnc::firmware {
 
 // The first `name` on PATH (or `name` itself when it holds a '/'); empty when not found.
@@ -19,7 +21,7 @@ std::filesystem::path find_program(const std::string& name);
 // (128 + signal when killed). Throws gnc::Error when it cannot start.
 int run_program(const std::vector<std::string>& argv, const std::filesystem::path& log);
 
-class ChildProcess {
+class ChildProcess final : public ByteStream {
  public:
   // Starts `argv` with pipes on its stdin and stdout; its stderr goes to `log`.
   ChildProcess(const std::vector<std::string>& argv, const std::filesystem::path& log);
@@ -27,10 +29,11 @@ class ChildProcess {
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
 
-  void write(const uint8_t* data, std::size_t size);  // throws gnc::Error if the child is gone
-  // Waits up to `timeout` for output; returns the bytes read, 0 on timeout. Throws gnc::Error
+  void write(const uint8_t* data, std::size_t size) override;  // throws LinkClosed if the child is gone
+  // Waits up to `timeout` for output; returns the bytes read, 0 on timeout. Throws LinkClosed
   // when the child closed its output (exited).
-  std::size_t read(uint8_t* data, std::size_t capacity, std::chrono::milliseconds timeout);
+  std::size_t read(uint8_t* data, std::size_t capacity, std::chrono::milliseconds timeout) override;
+  std::string describe() const override;
   const std::filesystem::path& log() const { return log_; }
 
  private:

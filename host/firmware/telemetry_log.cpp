@@ -64,7 +64,10 @@ TelemetryLog::TelemetryLog(const std::filesystem::path& file, const link::Hello&
 }
 
 void TelemetryLog::record(const link::Telemetry& t, std::size_t wire_bytes) {
-  if (started_ && t.tick > last_tick_) counts_.missed += (t.tick - last_tick_) / every_ticks_ - 1;
+  if (started_ && t.tick > last_tick_) {
+    const uint32_t periods = (t.tick - last_tick_) / every_ticks_;
+    if (periods > 1) counts_.missed += periods - 1;
+  }
   started_ = true;
   last_tick_ = t.tick;
   ++counts_.frames;

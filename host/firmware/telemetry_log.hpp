@@ -37,6 +37,8 @@ class TelemetryLog {
 
   // One frame as it arrived (`wire_bytes` long on the wire).
   void record(const link::Telemetry& telemetry, std::size_t wire_bytes);
+  // The board sends every `every_ticks` ticks from now on (the missed count follows it).
+  void set_every_ticks(uint32_t every_ticks) { every_ticks_ = every_ticks; }
   // The counts as info entries; renames the file to its final name.
   void finish();
 

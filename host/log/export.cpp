@@ -7,6 +7,8 @@
 #include <cstring>
 #include <span>
 #include <fmt/format.h>
+#include <limits>
+#include <optional>
 
 #include "common/error.hpp"
 #include "common/text_file.hpp"
@@ -148,21 +150,34 @@ std::string info_text(const Log& log, const std::string& name) {
 
 }  // namespace
 
-FlightTable flight_table(const Log& log) {
-  const Columns truth(log, "truth", state_fields);
-  const Topic& truth_topic = truth.topic;
-  const Field& on_ground = *need(log, "truth").field("on_ground");
+namespace {
+
+// The flight-tick table; `board_telemetry`: of a board's telemetry recording, which has no
+// truth, motor thrust or sensor topics (their columns NaN).
+FlightTable table_of(const Log& log, bool board_telemetry) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  std::optional<Columns> truth;
+  const Field* on_ground = nullptr;
+  if (!board_telemetry) {
+    truth.emplace(log, "truth", state_fields);
+    on_ground = truth->topic.field("on_ground");
+    if (!on_ground) throw Error("the log's 'truth' topic has no field 'on_ground'");
+  }
   const Columns estimate(log, "estimate", state_fields), reference(log, "reference", state_fields);
   const Columns command(log, "command", {"t_s", "tick", "thrust_N", "tau_phi_N_m", "tau_theta_N_m", "tau_psi_N_m",
                                          "motor1_cmd_N", "motor2_cmd_N", "motor3_cmd_N", "motor4_cmd_N",
                                          "saturated", "mode"});
-  const Columns motors(log, "motors", {"motor1_N", "motor2_N", "motor3_N", "motor4_N"});
-  Held imu{Columns(log, "imu", {"accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2", "gyro_x_rad_s", "gyro_y_rad_s",
-                                "gyro_z_rad_s"})};
-  Held mag{Columns(log, "magnetometer", {"x_uT", "y_uT", "z_uT"})};
-  Held baro{Columns(log, "barometer", {"alt_m"})};
-  Held range{Columns(log, "ultrasonic", {"range_m"})};
-  Held flow{Columns(log, "optical_flow", {"x_m_s", "y_m_s", "valid"})};
+  std::optional<Columns> motors;
+  std::optional<Held> imu, mag, baro, range, flow;
+  if (!board_telemetry) {
+    motors.emplace(log, "motors", std::initializer_list<std::string_view>{"motor1_N", "motor2_N", "motor3_N", "motor4_N"});
+    imu.emplace(Held{Columns(log, "imu", {"accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2", "gyro_x_rad_s",
+                                          "gyro_y_rad_s", "gyro_z_rad_s"})});
+    mag.emplace(Held{Columns(log, "magnetometer", {"x_uT", "y_uT", "z_uT"})});
+    baro.emplace(Held{Columns(log, "barometer", {"alt_m"})});
+    range.emplace(Held{Columns(log, "ultrasonic", {"range_m"})});
+    flow.emplace(Held{Columns(log, "optical_flow", {"x_m_s", "y_m_s", "valid"})});
+  }
 
   // The debug topics, in the log's order, with the columns gnclab's CSV log names them by.
   run::SignalTable signals;
@@ -181,8 +196,8 @@ FlightTable flight_table(const Log& log) {
   // The ticks every flight-tick topic holds: a log cut mid-tick (a run stopped by a signal
   // between two of a tick's records) ends its table at its last complete tick.
   std::size_t ticks = command.topic.count();
-  for (const Topic* t : {&truth_topic, &estimate.topic, &reference.topic, &motors.topic})
-    ticks = std::min(ticks, t->count());
+  for (const Topic* t : {&estimate.topic, &reference.topic}) ticks = std::min(ticks, t->count());
+  if (truth) ticks = std::min({ticks, truth->topic.count(), motors->topic.count()});
   for (const Topic* d : debug) ticks = std::min(ticks, d->count());
 
   FlightTable table{run::log_columns(signals), {}};
@@ -194,25 +209,33 @@ FlightTable flight_table(const Log& log) {
       double* r = row.data();
       *r++ = t;
       *r++ = command(k, 1);
-      for (int i = 0; i < 12; ++i) *r++ = truth(k, i);
+      for (int i = 0; i < 12; ++i) *r++ = truth ? (*truth)(k, i) : nan;
       for (int i = 0; i < 12; ++i) *r++ = estimate(k, i);
       for (int i = 0; i < 12; ++i) *r++ = reference(k, i);
       for (int i = 0; i < 12; ++i) {  // truth as it crossed the ABI (float, angles wrapped) - estimate
-        const double x = truth(k, i);
+        if (!truth) {
+          *r++ = nan;
+          continue;
+        }
+        const double x = (*truth)(k, i);
         const float tru = float(i >= 3 && i < 6 ? sim::wrap_angle(x) : x);
         const float est = float(estimate(k, i));
         *r++ = i >= 3 && i < 6 ? sim::wrap_angle(double(tru) - est) : double(tru) - est;
       }
       for (int i = 2; i < 10; ++i) *r++ = command(k, i);
-      for (int i = 0; i < 4; ++i) *r++ = motors(k, i);
-      for (Held* h : {&imu, &mag, &baro, &range, &flow}) h->advance_to(t);
-      for (int i = 0; i < 6; ++i) *r++ = imu(i);
-      for (int i = 0; i < 3; ++i) *r++ = mag(i);
-      *r++ = baro(0);
-      *r++ = range(0);
-      for (int i = 0; i < 3; ++i) *r++ = flow(i);
+      for (int i = 0; i < 4; ++i) *r++ = motors ? (*motors)(k, i) : nan;
+      if (truth) {
+        for (std::optional<Held>* h : {&imu, &mag, &baro, &range, &flow}) (*h)->advance_to(t);
+        for (int i = 0; i < 6; ++i) *r++ = (*imu)(i);
+        for (int i = 0; i < 3; ++i) *r++ = (*mag)(i);
+        *r++ = (*baro)(0);
+        *r++ = (*range)(0);
+        for (int i = 0; i < 3; ++i) *r++ = (*flow)(i);
+      } else {
+        for (int i = 0; i < 15; ++i) *r++ = nan;
+      }
       *r++ = command(k, 10);
-      *r++ = truth_topic.value(k, on_ground);
+      *r++ = truth ? truth->topic.value(k, *on_ground) : nan;
       *r++ = command(k, 11);
       for (const Topic* d : debug)
         for (const Field& f : d->fields)
@@ -221,6 +244,16 @@ FlightTable flight_table(const Log& log) {
     }
   }
   return table;
+}
+
+}  // namespace
+
+FlightTable flight_table(const Log& log) { return table_of(log, false); }
+
+FlightTable telemetry_table(const Log& log) {
+  if (!log.find_info("telemetry/every_ticks"))
+    throw Error("the log is not a board's telemetry recording (it has no telemetry/every_ticks)");
+  return table_of(log, true);
 }
 
 void export_flight_table(const Log& log, const fs::path& file) {

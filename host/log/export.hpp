@@ -34,6 +34,10 @@ struct FlightTable {
   std::size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
 };
 FlightTable flight_table(const Log& log);
+// The same table from a board's telemetry recording (firmware/telemetry_log.hpp): one row per
+// frame received; the truth, the estimation error, the motors' thrust, the sensors and on_ground
+// are NaN (a board sends none of them). Throws gnc::Error for a log that is not one.
+FlightTable telemetry_table(const Log& log);
 // The same as log.csv, byte for byte what a run with log_format = "csv" writes.
 void export_flight_table(const Log& log, const std::filesystem::path& file);
 

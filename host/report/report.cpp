@@ -105,7 +105,8 @@ class LogRows {
   explicit LogRows(const fs::path& log) {
     if (log.extension() == ".ulg" || log.extension() == ".partial") {
       const ulog::Log l = ulog::read(log);
-      table_ = ulog::flight_table(l);
+      // A station's or a board's telemetry recording has no truth: its own table.
+      table_ = l.find_info("telemetry/every_ticks") && !l.topic("truth") ? ulog::telemetry_table(l) : ulog::flight_table(l);
       for (const run::Column& c : table_.columns) columns_.push_back(c.name);
       faults_ = faults_active(l, table_);
       if (!faults_.empty()) columns_.push_back("faults_active");

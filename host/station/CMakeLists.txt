@@ -13,7 +13,8 @@ add_custom_command(OUTPUT "${assets_cpp}"
   COMMENT "Embedding uPlot and the station page" VERBATIM)
 
 # Pure parts (access, pacing, the sample ring, the hub) apart from the I/O (board, server).
-add_library(gnclab_station STATIC access.cpp pacer.cpp sample_ring.cpp hub.cpp station_board.cpp
+add_library(gnclab_station STATIC access.cpp sample_ring.cpp hub.cpp link_watch.cpp board_view.cpp
+  station_board.cpp remote_board.cpp
   server.cpp page.cpp events_file.cpp "${assets_cpp}")
 target_include_directories(gnclab_station PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(gnclab_station PUBLIC gnclab_firmware_host gnclab_run gnclab_common

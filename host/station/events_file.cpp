@@ -16,7 +16,7 @@ json or_null(const std::optional<T>& v) {
 }  // namespace
 
 void write_events_file(const std::filesystem::path& file, const StationEvents& events,
-                       const LiveState& live, const BoardInfo& info) {
+                       const LiveState& live, const LinkCounters& link, const BoardInfo& info) {
   const json j = {
       {"schema_version", 1},
       {"board", info.board},
@@ -33,7 +33,18 @@ void write_events_file(const std::filesystem::path& file, const StationEvents& e
       {"controller", or_null(events.controller_slot)},
       {"pacing_late", live.pacing_late},
       {"last_tick", live.tick},
-      {"last_state", live.state}};
+      {"last_state", live.state},
+      {"link",
+       {{"to", info.link},
+        {"frames", link.frames},
+        {"bytes", link.bytes},
+        {"rejected", link.rejected},
+        {"invalid", link.invalid},
+        {"acks", link.acks},
+        {"losses", live.link_losses},
+        {"reconnects", live.reconnects},
+        {"telemetry_every_ticks", live.telemetry_every_ticks},
+        {"telemetry_missed", live.telemetry_missed}}}};
   write_text_file(file, j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
 }
 

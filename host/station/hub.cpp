@@ -31,7 +31,7 @@ Hub::Commands Hub::take_commands() {
 bool Hub::wait_for_command(Clock::time_point until) {
   std::unique_lock lock(mutex_);
   return command_ready_.wait_until(lock, until, [this] {
-    return pending_.start || pending_.stop || pending_.select_controller.has_value();
+    return pending_.start || pending_.stop || pending_.select_controller || pending_.telemetry_every_ticks;
   });
 }
 
@@ -65,6 +65,21 @@ bool Hub::request_select_controller(unsigned plugin) {
   return true;
 }
 
+bool Hub::request_telemetry(uint32_t every_ticks) {
+  if (info_.link == "lockstep" || every_ticks < 1 || every_ticks > max_telemetry_every_ticks) return false;
+  {
+    std::lock_guard lock(mutex_);
+    pending_.telemetry_every_ticks = every_ticks;
+  }
+  command_ready_.notify_all();
+  return true;
+}
+
+LinkCounters Hub::link_counters() const {
+  std::lock_guard lock(mutex_);
+  return link_;
+}
+
 LiveState Hub::live() const {
   std::lock_guard lock(mutex_);
   return live_;
@@ -79,7 +94,8 @@ json Hub::hello_json() const {
   json hello = {{"type", "hello"}, {"board", info_.board}, {"scenario", info_.scenario},
                 {"image_id", fmt_hex(info_.image_id)}, {"plugins", plugins}, {"signals", signals},
                 {"channels", channels}, {"rate", info_.rate}, {"duration_s", info_.duration_s},
-                {"flight_rate_hz", info_.flight_rate_hz}};
+                {"flight_rate_hz", info_.flight_rate_hz}, {"link", info_.link},
+                {"link_bytes_per_s", info_.link_bytes_per_s}};
   hello["start_at_tick"] = info_.start_at_tick ? json(*info_.start_at_tick) : json(nullptr);
   return hello;
 }
@@ -107,6 +123,10 @@ json Hub::status_json(RateMemo& previous, uint64_t points_dropped) const {
       {"stop_requested", live_.stop_requested}, {"stop_acknowledged", live_.stop_acknowledged},
       {"stop_source", live_.stop_source}, {"stop_sends", live_.stop_sends},
       {"ended", live_.ended}, {"end_summary", live_.end_summary}, {"pacing_late", live_.pacing_late},
+      {"link_state", live_.link_state}, {"lost_after_s", live_.lost_after_s}, {"link_losses", live_.link_losses},
+      {"reconnects", live_.reconnects},
+      {"telemetry", {{"every_ticks", live_.telemetry_every_ticks}, {"missed", live_.telemetry_missed},
+                     {"frame_bytes", live_.telemetry_frame_bytes}}},
       {"link", {{"frames", link_.frames}, {"bytes", link_.bytes}, {"frames_per_s", frames_per_s},
                 {"bytes_per_s", bytes_per_s}, {"rejected", link_.rejected}, {"invalid", link_.invalid},
                 {"acks", link_.acks}, {"ack_round_trip_ms", link_.last_ack_round_trip_ms},

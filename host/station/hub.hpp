@@ -36,6 +36,11 @@ struct BoardInfo {
   std::vector<Channel> channels;  // every number of a sample row: time, tick, ..., the signals
   double rate = 1, duration_s = 0, flight_rate_hz = 0;
   std::optional<uint32_t> start_at_tick;
+  // How the station reaches the board: "lockstep" (SITL or PIL in the simulator's loop, rate
+  // and duration known), or a free-running board's link ("serial /dev/ttyACM0 at 115200 baud",
+  // "tcp 127.0.0.1:5760"); its telemetry's decimation can then be changed from the page.
+  std::string link = "lockstep";
+  double link_bytes_per_s = 0;  // the line's capacity, when known (a serial port's baud / 10)
 };
 
 struct LinkCounters {
@@ -62,6 +67,13 @@ struct LiveState {
   bool ended = false;
   std::string end_summary;
   uint64_t pacing_late = 0;
+  // A free-running board's link: "connecting", "alive", "lost" (no frame for lost_after_s).
+  std::string link_state = "alive";
+  double lost_after_s = 0;
+  uint64_t link_losses = 0, reconnects = 0;
+  uint32_t telemetry_every_ticks = 1;  // the board sends one frame per this many ticks
+  uint64_t telemetry_missed = 0;       // frames the board sent (by their ticks) that never arrived
+  std::size_t telemetry_frame_bytes = 0;  // at most, on the wire
 };
 
 struct TextMessage {
@@ -90,6 +102,7 @@ class Hub {
     bool start = false, stop = false;
     std::string stop_source;
     std::optional<unsigned> select_controller;  // a plugin index (PluginEntry::index)
+    std::optional<uint32_t> telemetry_every_ticks;  // a free-running board's decimation, >= 1
   };
   Commands take_commands();
   // Waits until a command is pending or `until`, whichever comes first; true when one is.
@@ -101,7 +114,12 @@ class Hub {
   // Before flight only (the board refuses it after start); `plugin` must be a controller's or
   // the recovery controller's index: false, and nothing requested, otherwise.
   bool request_select_controller(unsigned plugin);
+  // A free-running board only (info().link != "lockstep"), 1..max_telemetry_every_ticks; false
+  // and nothing requested otherwise.
+  bool request_telemetry(uint32_t every_ticks);
+  static constexpr uint32_t max_telemetry_every_ticks = 1000;
   LiveState live() const;
+  LinkCounters link_counters() const;
 
   // ---- [server thread] ----
   nlohmann::json hello_json() const;

@@ -102,9 +102,10 @@ class PageSession : public std::enable_shared_from_this<PageSession> {
     });
   }
 
-  // A page's message: {"type": "start"}, {"type": "stop"} or {"type": "select_controller",
-  // "index": N} (a controller's plugin index, before flight); anything else is answered with an
-  // error message, never trusted further.
+  // A page's message: {"type": "start"}, {"type": "stop"}, {"type": "select_controller",
+  // "index": N} (a controller's plugin index, before flight) or {"type": "configure_telemetry",
+  // "every_ticks": N} (a free-running board); anything else is answered with an error message,
+  // never trusted further.
   void on_message() {
     const std::string text = beast::buffers_to_string(in_.data());
     in_.consume(in_.size());
@@ -122,9 +123,19 @@ class PageSession : public std::enable_shared_from_this<PageSession> {
       else if (!has_index || !server_.hub.request_select_controller(m["index"].get<unsigned>()))
         queue(dump({{"type", "error"}, {"text", "select_controller: \"index\" must be the plugin index of one of "
                                                  "the board's controllers (its hello lists them)"}}));
+    } else if (type == "configure_telemetry") {
+      const bool has_every = m.contains("every_ticks") && m["every_ticks"].is_number_unsigned() &&
+                             m["every_ticks"].get<uint64_t>() <= Hub::max_telemetry_every_ticks;
+      if (!server_.controls(this))
+        queue(dump({{"type", "error"}, {"text", "this page is read-only: another page controls the flight"}}));
+      else if (!has_every || !server_.hub.request_telemetry(m["every_ticks"].get<uint32_t>()))
+        queue(dump({{"type", "error"}, {"text", fmt::format("configure_telemetry: \"every_ticks\" must be 1..{}, and "
+                                                            "the board free-running (a lockstep board sends every tick)",
+                                                            Hub::max_telemetry_every_ticks)}}));
     } else {
       queue(dump({{"type", "error"}, {"text", "unknown message: the page sends {\"type\": \"start\"}, {\"type\": "
-                                               "\"stop\"} or {\"type\": \"select_controller\", \"index\": N}"}}));
+                                               "\"stop\"}, {\"type\": \"select_controller\", \"index\": N} or "
+                                               "{\"type\": \"configure_telemetry\", \"every_ticks\": N}"}}));
     }
   }
 

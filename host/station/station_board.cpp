@@ -8,7 +8,8 @@
 #include "common/error.hpp"
 #include "core/link/messages.hpp"
 #include "firmware/lockstep.hpp"
-#include "station/pacer.hpp"
+#include "firmware/pacer.hpp"
+#include "station/board_view.hpp"
 
 namespace gnc::station {
 
@@ -22,42 +23,6 @@ constexpr std::size_t kept_warnings = 20;  // of the board's warnings, for the r
 // How often a wait (a hold for start, pacing) looks at Ctrl-C, which cannot wake a condition
 // variable from a signal handler.
 constexpr auto interrupt_poll = 20ms;
-
-const char* role_name(link::Role role) {
-  switch (role) {
-    case link::Role::guidance: return "guidance";
-    case link::Role::navigation: return "navigation";
-    case link::Role::controller: return "controller";
-    case link::Role::recovery_controller: return "recovery_controller";
-  }
-  return "unknown";
-}
-
-const char* level_name(int level) {
-  return level >= GNC_LOG_ERROR ? "error" : level >= GNC_LOG_WARNING ? "warning" : "info";
-}
-
-// The numbers of one sample row, in order (station.js and the tests name them so).
-std::vector<Channel> sample_channels(const std::vector<Channel>& signals) {
-  std::vector<Channel> c = {{"time_s", "s"}, {"tick", ""}, {"mode", ""}, {"state", ""}};
-  const char* state[] = {"x", "y", "z", "phi", "theta", "psi", "vx", "vy", "vz", "p", "q", "r"};
-  const char* unit[] = {"m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s"};
-  for (const char* group : {"truth", "estimate", "reference"})
-    for (int i = 0; i < 12; ++i) c.push_back({fmt::format("{}.{}", group, state[i]), unit[i]});
-  for (const char* w : {"command.thrust_N", "command.tau_phi_N_m", "command.tau_theta_N_m", "command.tau_psi_N_m"})
-    c.push_back({w, std::string_view(w).ends_with("_N") ? "N" : "N m"});
-  for (int i = 1; i <= 4; ++i) c.push_back({fmt::format("motor{}.thrust_N", i), "N"});
-  for (int i = 1; i <= 4; ++i) c.push_back({fmt::format("motor{}.pulse_us", i), "us"});
-  for (const Channel& s : signals) c.push_back({"signal." + s.name, s.unit});
-  return c;
-}
-
-void put_state(double*& r, const gnc_state& s) {
-  for (float v : s.pos_I_m) *r++ = v;
-  for (float v : s.euler_rad) *r++ = v;
-  for (float v : s.vel_I_m_s) *r++ = v;
-  for (float v : s.omega_B_rad_s) *r++ = v;
-}
 
 class LinkStation final : public StationBoard {
  public:
@@ -249,13 +214,7 @@ class LinkStation final : public StationBoard {
 
   void boot(const firmware::BuiltImage& image) {
     const firmware::BoardIdentity& id = lockstep_.boot(image);
-    BoardInfo info;
-    info.board = firmware::board_name(image.board);
-    info.scenario = id.hello.scenario;
-    info.image_id = id.hello.image_id;
-    for (const link::PluginInfo& p : id.plugins) info.plugins.push_back({p.index, role_name(p.role), p.slot, p.id});
-    for (std::size_t s = 0; s < id.signal_names.size(); ++s) info.signals.push_back({id.signal_names[s], id.signal_units[s]});
-    info.channels = sample_channels(info.signals);
+    BoardInfo info = board_info(id, firmware::board_name(image.board));
     info.rate = options_.rate;
     info.duration_s = scenario_.simulation.duration_s;
     info.flight_rate_hz = scenario_.flight.rate_hz;
@@ -304,7 +263,7 @@ class LinkStation final : public StationBoard {
   const scenario::Scenario& scenario_;
   const FlightOptions options_;
   std::function<bool()> interrupted_;
-  Pacer pacer_;
+  firmware::Pacer pacer_;
   std::unique_ptr<Hub> hub_;
   std::vector<std::string> warnings_;
   std::vector<TextMessage> early_texts_;

@@ -154,6 +154,28 @@ TEST_CASE("firmware app: select_controller picks a compiled-in controller only b
   CHECK(acks[3].status == link::ack_status::not_now);
 }
 
+TEST_CASE("firmware app: identify repeats the hello and lists with the current state, and is acked") {
+  const firmware::StaticImage image = image_with(plugins, 4, true);
+  FakeHal hal;
+  firmware::Firmware fw(hal, image);
+  REQUIRE(fw.boot());
+  deliver(fw, link::SelectController{3});
+  deliver(fw, link::Start{});
+  for (uint32_t tick = 0; tick < 7; ++tick) deliver(fw, sensors_at(tick));
+  deliver(fw, link::Identify{});
+  const std::vector<link::Hello> hello = hal.sent<link::Hello>();
+  REQUIRE(hello.size() == 2);
+  CHECK(hello[1].state == flight::FirmwareState::flying);  // a host joining mid-flight sees it
+  CHECK(hello[1].active_controller == 3);
+  CHECK(hello[1].image_id == hello[0].image_id);
+  CHECK(hal.sent<link::PluginInfo>().size() == 8);
+  CHECK(hal.sent<link::SignalInfo>().size() == 2);
+  const std::vector<link::Ack> acks = hal.sent<link::Ack>();
+  REQUIRE(acks.size() == 3);
+  CHECK(acks[2].command == link::Type::identify);
+  CHECK(acks[2].status == link::ack_status::accepted);
+}
+
 TEST_CASE("firmware app: a stop command turns the motors off at once") {
   const firmware::StaticImage image = image_with(plugins, 4, true);
   FakeHal hal;

@@ -274,10 +274,19 @@ TEST_CASE("firmware link: payloads of the wrong length or with invalid fields ar
   CHECK(!decodes(frame_with(link::Type::select_controller, {1, 2}), link::SelectController{}));
   CHECK(!decodes(frame_with(link::Type::start, {0}), link::Start{}));
   // A string longer than its field, a state out of range, a signal count above 64.
-  std::vector<uint8_t> hello = {1, 9, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  // board, state, image id, estimated fields, counts, controller, rate 119 Hz, scenario "".
+  std::vector<uint8_t> hello = {1, 9, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x00, 0x00, 0xEE, 0x42, 0};
   CHECK(!decodes(frame_with(link::Type::hello, hello), link::Hello{}));
   hello[1] = 1;
   CHECK(decodes(frame_with(link::Type::hello, hello), link::Hello{}));
+  hello[15] = 0xC0;  // a flight rate of 0 / NaN (0x7FC00000) / 119 again
+  hello[16] = 0x7F;
+  CHECK(!decodes(frame_with(link::Type::hello, hello), link::Hello{}));
+  hello[15] = 0x00;
+  hello[16] = 0x00;
+  CHECK(!decodes(frame_with(link::Type::hello, hello), link::Hello{}));
+  hello[15] = 0xEE;
+  hello[16] = 0x42;
   hello.back() = 200;  // the scenario string claims 200 bytes that are not there
   CHECK(!decodes(frame_with(link::Type::hello, hello), link::Hello{}));
   link::MotorFrame m;

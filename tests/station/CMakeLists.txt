@@ -1,8 +1,9 @@
 # The ground station: its pure parts and its server (quick), and gnclab station flying the
-# demo's SITL image (firmware): the recording equal to gnclab firmware sitl's, and the page in
-# headless Chromium (browser): start, plots, emergency stop.
+# demo's SITL image (firmware): the recording equal to gnclab firmware sitl's, the page in
+# headless Chromium (browser): start, plots, emergency stop; and a board that flies on its own
+# (gnclab firmware bridge) over TCP and a pseudo-terminal.
 gnc_label_tests(quick)
-gnc_add_test(test_station SOURCES access_test.cpp sample_ring_test.cpp pacer_test.cpp hub_test.cpp
+gnc_add_test(test_station SOURCES access_test.cpp sample_ring_test.cpp pacer_test.cpp hub_test.cpp link_watch_test.cpp
   server_test.cpp LIBS gnclab_station)
 
 set(here "${CMAKE_CURRENT_SOURCE_DIR}")
@@ -56,7 +57,24 @@ add_test(NAME station.error_unknown_controller COMMAND "${PROJECT_SOURCE_DIR}/te
 set_tests_properties(station.error_unknown_controller PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
   ENVIRONMENT "GNC_PLUGIN_PATH=" RESOURCE_LOCK firmware_faulty_sitl)
 add_test(NAME station.usage_no_board COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 2
-  "give the board: --sitl SCENARIO or --pil SCENARIO" -- $<TARGET_FILE:gnclab> station)
+  "give the board: --sitl SCENARIO, --pil SCENARIO, --serial DEVICE or --connect HOST:PORT" -- $<TARGET_FILE:gnclab> station)
+# A board that flies on its own: the demo's SITL image behind gnclab firmware bridge, over TCP
+# (through a link that adds noise, a fade and a lost ack), a pseudo-terminal (as a serial port)
+# and a bridge killed and started again.
+foreach(case tcp serial reconnect)
+  add_test(NAME station.free_running_board.${case}
+    COMMAND python3 "${here}/free_running.py" $<TARGET_FILE:gnclab> "${image}" "${out}/free_running_${case}" ${case})
+  set_tests_properties(station.free_running_board.${case} PROPERTIES LABELS firmware WORKING_DIRECTORY
+    "${PROJECT_SOURCE_DIR}" ENVIRONMENT "GNC_PLUGIN_PATH=" TIMEOUT 300 RESOURCE_LOCK firmware_demo_sitl)
+endforeach()
+add_test(NAME station.error_connect_malformed COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
+  "--connect 'localhost': give HOST:PORT" -- $<TARGET_FILE:gnclab> station --connect localhost -o "${out}/malformed")
+add_test(NAME station.error_serial_missing COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
+  "cannot open the serial device '/dev/gnclab-no-such-port'" -- $<TARGET_FILE:gnclab> station --serial
+  /dev/gnclab-no-such-port -o "${out}/missing_port")
+add_test(NAME firmware.usage_bridge_needs_a_link COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 2
+  "give where the link goes: --tcp ADDR:PORT or --pty PATH" -- $<TARGET_FILE:gnclab> firmware bridge
+  scenarios/demo/hover_waypoints.toml)
 add_test(NAME station.help COMMAND gnclab station --help)
 set_tests_properties(station.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: gnclab station .*--sitl SCENARIO")
 add_test(NAME station.error_unknown_scenario COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
@@ -67,5 +85,5 @@ add_test(NAME station.error_bad_listen_address COMMAND "${PROJECT_SOURCE_DIR}/te
   "--listen 'nowhere' is not an IP address" -- $<TARGET_FILE:gnclab> station --sitl scenarios/demo/hover_waypoints.toml
   --listen nowhere -o "${out}/listen")
 set_tests_properties(station.help station.error_unknown_scenario station.usage_bad_rate station.error_bad_listen_address
-  station.usage_no_board
+  station.usage_no_board station.error_connect_malformed station.error_serial_missing firmware.usage_bridge_needs_a_link
   PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")

@@ -1,9 +1,9 @@
 // Pacing to the wall clock, with the clock given: t is due at anchor + t / rate.
 #include <doctest/doctest.h>
 
-#include "station/pacer.hpp"
+#include "firmware/pacer.hpp"
 
-using gnc::station::Pacer;
+using gnc::firmware::Pacer;
 using namespace std::chrono_literals;
 
 TEST_CASE("station: real time: one simulated second is due one wall second after the first tick") {

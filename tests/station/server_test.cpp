@@ -35,6 +35,8 @@ BoardInfo info() {
 }
 
 struct Fixture {
+  Fixture() = default;
+  explicit Fixture(BoardInfo board) : hub(std::move(board), 64) {}
   Hub hub{info(), 64};
   Server server{hub, "127.0.0.1", 0, token};
   asio::io_context io;
@@ -169,6 +171,39 @@ TEST_CASE("station: the controlling page chooses a controller by its plugin inde
     chosen = f.hub.take_commands().select_controller;
   }
   CHECK(chosen == 1u);
+}
+
+TEST_CASE("station: the controlling page sets a free-running board's telemetry rate; a bad one or a lockstep board's is refused") {
+  {
+    Fixture lockstep;
+    auto page = lockstep.page(lockstep.origin());
+    receive(*page, "hello");
+    page->write(asio::buffer(std::string(R"({"type":"configure_telemetry","every_ticks":2})")));
+    CHECK(receive(*page, "error")["text"].get<std::string>().find("free-running") != std::string::npos);
+  }
+  BoardInfo remote = info();
+  remote.link = "tcp 127.0.0.1:5760";
+  Fixture f(remote);
+  auto first = f.page(f.origin());
+  CHECK(receive(*first, "hello")["link"] == "tcp 127.0.0.1:5760");
+  auto second = f.page(f.origin());
+  receive(*second, "hello");
+  second->write(asio::buffer(std::string(R"({"type":"configure_telemetry","every_ticks":2})")));
+  CHECK(receive(*second, "error")["text"].get<std::string>().find("read-only") != std::string::npos);
+  for (const char* bad : {R"({"type":"configure_telemetry","every_ticks":0})",
+                          R"({"type":"configure_telemetry","every_ticks":1001})",
+                          R"({"type":"configure_telemetry","every_ticks":"2"})", R"({"type":"configure_telemetry"})"}) {
+    first->write(asio::buffer(std::string(bad)));
+    CHECK_MESSAGE(receive(*first, "error")["text"].get<std::string>().find("must be 1..1000") != std::string::npos, bad);
+  }
+  CHECK(!f.hub.take_commands().telemetry_every_ticks);
+  first->write(asio::buffer(std::string(R"({"type":"configure_telemetry","every_ticks":6})")));
+  std::optional<uint32_t> every;
+  for (int i = 0; i < 200 && !every; ++i) {
+    f.hub.wait_for_command(Hub::Clock::now() + std::chrono::milliseconds(50));
+    every = f.hub.take_commands().telemetry_every_ticks;
+  }
+  CHECK(every == 6u);
 }
 
 TEST_CASE("station: samples published by the flight arrive in the page's updates") {

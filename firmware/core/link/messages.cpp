@@ -153,6 +153,13 @@ bool decode(const Frame& f, Stop&) {
   return decode_frame(f, Type::stop, [](Reader&) { return true; });
 }
 
+std::size_t encode(const Identify&, uint8_t* wire, std::size_t capacity) {
+  return encode_frame(Type::identify, [](Writer&) {}, wire, capacity);
+}
+bool decode(const Frame& f, Identify&) {
+  return decode_frame(f, Type::identify, [](Reader&) { return true; });
+}
+
 std::size_t encode(const SelectController& m, uint8_t* wire, std::size_t capacity) {
   return encode_frame(Type::select_controller, [&](Writer& w) { w.u8(m.index); }, wire, capacity);
 }
@@ -211,6 +218,7 @@ std::size_t encode(const Hello& m, uint8_t* wire, std::size_t capacity) {
     w.u8(m.plugin_count);
     w.u8(m.signal_count);
     w.u8(m.active_controller);
+    w.f32(m.rate_hz);
     w.str(m.scenario);
   }, wire, capacity);
 }
@@ -223,9 +231,11 @@ bool decode(const Frame& f, Hello& m) {
     m.plugin_count = r.u8();
     m.signal_count = r.u8();
     m.active_controller = r.u8();
+    m.rate_hz = r.f32();
     r.str(m.scenario, sizeof m.scenario);
     m.state = flight::FirmwareState(state);
     return in_range(state, flight::firmware_state_count) && m.signal_count <= max_signals &&
+           m.rate_hz > 0.0f && m.rate_hz <= limits::rate_hz &&
            (m.estimated_fields >> GNC_STATE_COUNT) == 0;
   });
 }
@@ -392,7 +402,7 @@ bool decode(const Frame& f, Ack& m) {
     m.command = Type(command);
     m.status = r.u8();
     // Only host -> board commands are acknowledged.
-    return command >= uint8_t(Type::start) && command <= uint8_t(Type::sensors) &&
+    return command >= uint8_t(Type::start) && command <= uint8_t(Type::identify) &&
            m.status <= ack_status::not_now;
   });
 }

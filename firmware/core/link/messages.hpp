@@ -14,7 +14,8 @@
 //
 // Host -> board: start, stop (emergency: motors off at once, for good), select_controller (one
 // of the compiled-in controllers, before flight), configure_telemetry, sensors (one flight tick
-// of processor-in-the-loop: the board replies with one `motors` frame).
+// of processor-in-the-loop: the board replies with one `motors` frame), identify (the board
+// sends its hello and lists again: a host that connects to a running board learns what it is).
 // Board -> host: hello (after boot, then plugin_info and signal_info for each plugin and debug
 // signal), motors, telemetry, text (boot errors, plugin messages), ack (for every command).
 #pragma once
@@ -28,7 +29,8 @@
 
 namespace gnc::link {
 
-inline constexpr uint8_t protocol_version = 2;  // 2: telemetry carries mode, saturation, motor commands
+// 2: telemetry carries mode, saturation, motor commands; 3: identify, the hello's flight rate.
+inline constexpr uint8_t protocol_version = 3;
 inline constexpr std::size_t max_frame = 512;  // decoded: version + type + payload + CRC
 inline constexpr std::size_t max_payload = max_frame - 4;
 inline constexpr std::size_t max_wire = cobs_max_encoded(max_frame) + 1;  // + the delimiter
@@ -54,6 +56,7 @@ inline constexpr float velocity_m_s = 1000.0f;  // 3 x the speed of sound
 inline constexpr float thrust_N = 10000.0f;     // the motors' thrust (a 0.6 kg quad: ~2 N each)
 inline constexpr float plugin_output = 3.4028235e38f;  // the largest float: finite is enough
 inline constexpr uint16_t pulse_us = 2500;      // ESC pulse (1000 stop .. 2000 full)
+inline constexpr float rate_hz = 100000.0f;     // a flight loop's rate (the thesis flies 119 Hz)
 }  // namespace limits
 
 enum class Type : uint8_t {
@@ -62,6 +65,7 @@ enum class Type : uint8_t {
   select_controller = 0x03,
   configure_telemetry = 0x04,
   sensors = 0x05,
+  identify = 0x06,
   hello = 0x81,
   plugin_info = 0x82,
   signal_info = 0x83,
@@ -82,6 +86,7 @@ struct Frame {
 
 struct Start {};
 struct Stop {};
+struct Identify {};
 struct SelectController {
   uint8_t index = 0;  // among the image's controllers, in plugin_info order
 };
@@ -109,6 +114,7 @@ struct Hello {
   uint8_t plugin_count = 0;
   uint8_t signal_count = 0;
   uint8_t active_controller = 0;   // plugin index of the controller that flies
+  float rate_hz = 0;               // flight ticks a second: a tick's time is tick / rate_hz
   char scenario[64] = "";          // the scenario's name
 };
 
@@ -188,6 +194,7 @@ inline constexpr uint8_t accepted = 0, unknown_controller = 1, not_now = 2;
 // size, or 0 when it does not fit in `capacity` (max_wire always suffices).
 std::size_t encode(const Start&, uint8_t* wire, std::size_t capacity);
 std::size_t encode(const Stop&, uint8_t* wire, std::size_t capacity);
+std::size_t encode(const Identify&, uint8_t* wire, std::size_t capacity);
 std::size_t encode(const SelectController&, uint8_t* wire, std::size_t capacity);
 std::size_t encode(const ConfigureTelemetry&, uint8_t* wire, std::size_t capacity);
 std::size_t encode(const SensorFrame&, uint8_t* wire, std::size_t capacity);
@@ -205,6 +212,7 @@ std::size_t encode(const Ack&, uint8_t* wire, std::size_t capacity);
 // reports a non_finite fault may carry the non-finite estimate, reference or command it reports.
 bool decode(const Frame&, Start&);
 bool decode(const Frame&, Stop&);
+bool decode(const Frame&, Identify&);
 bool decode(const Frame&, SelectController&);
 bool decode(const Frame&, ConfigureTelemetry&);
 bool decode(const Frame&, SensorFrame&);

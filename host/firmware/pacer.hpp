@@ -5,7 +5,7 @@
 #include <chrono>
 #include <cstdint>
 
-namespace gnc::station {
+namespace gnc::firmware {
 
 class Pacer {
  public:
@@ -32,4 +32,4 @@ class Pacer {
   uint64_t late_ = 0;
 };
 
-}  // namespace gnc::station
+}  // namespace gnc::firmware

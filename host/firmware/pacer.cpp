@@ -1,8 +1,8 @@
-#include "station/pacer.hpp"
+#include "firmware/pacer.hpp"
 
 #include <stdexcept>
 
-namespace gnc::station {
+namespace gnc::firmware {
 
 Pacer::Pacer(double rate) : rate_(rate) {
   if (!(rate > 0)) throw std::invalid_argument("Pacer: the rate must be > 0");
@@ -27,4 +27,4 @@ Pacer::Clock::time_point Pacer::due(double t_s, Clock::time_point now) {
   return at;
 }
 
-}  // namespace gnc::station
+}  // namespace gnc::firmware

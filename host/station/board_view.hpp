@@ -1,0 +1,31 @@
+// A board as the page shows it: its hello as BoardInfo, and its numbers as sample rows.
+//
+// What one sample row on the page holds, in order (page.js and the tests name the channels so):
+// time_s, tick, mode, state, truth (12), estimate (12), reference (12), command (4), motor
+// thrusts (4), ESC pulses (4), then each debug signal. A lockstep board's row has the truth; a
+// free-running board's (its telemetry) has NaN there and for the signals it did not send.
+#pragma once
+
+#include <vector>
+
+#include "core/link/messages.hpp"
+#include "firmware/board_link.hpp"
+#include "station/hub.hpp"
+
+namespace gnc::station {
+
+std::vector<Channel> sample_channels(const std::vector<Channel>& signals);
+
+// The board's hello and lists as the page shows them (board, scenario, image, plugins, signals,
+// channels, flight rate); the caller adds the flight's settings.
+BoardInfo board_info(const firmware::BoardIdentity& id, std::string board_name);
+const char* role_name(link::Role role);
+const char* level_name(int level);  // a text frame's level: "info", "warning", "error"
+
+// A free-running board's telemetry frame as a row of sample_channels(`signal_count` signals).
+void telemetry_row(const link::Telemetry& t, double rate_hz, std::size_t signal_count, double* row);
+
+// The 12 numbers of a state, in the channels' order; advances `row`.
+void put_state(double*& row, const gnc_state& s);
+
+}  // namespace gnc::station

@@ -1,0 +1,421 @@
+#include "station/remote_board.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fmt/format.h>
+#include <thread>
+
+#include "common/error.hpp"
+#include "core/link/messages.hpp"
+#include "firmware/board_link.hpp"
+#include "firmware/link_budget.hpp"
+#include "station/board_view.hpp"
+#include "station/link_watch.hpp"
+
+namespace gnc::station {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const char* board_name(uint8_t id) {
+  switch (link::BoardId(id)) {
+    case link::BoardId::sitl: return "sitl";
+    case link::BoardId::qemu_an386: return "qemu-an386";
+    case link::BoardId::nano33ble: return "nano33ble";
+  }
+  return "unknown";
+}
+
+bool same_board(const firmware::BoardIdentity& a, const firmware::BoardIdentity& b) {
+  if (a.hello.image_id != b.hello.image_id || a.plugins.size() != b.plugins.size() || a.signal_names != b.signal_names)
+    return false;
+  for (std::size_t i = 0; i < a.plugins.size(); ++i)
+    if (std::string(a.plugins[i].id) != b.plugins[i].id || std::string(a.plugins[i].slot) != b.plugins[i].slot) return false;
+  return true;
+}
+
+}  // namespace
+
+struct RemoteBoard::State {
+  RemoteOptions options;
+  fs::path out;
+  std::function<bool()> interrupted;
+  std::unique_ptr<firmware::BoardLink> link;
+  firmware::BoardIdentity identity;
+  std::unique_ptr<Hub> hub;
+  std::unique_ptr<firmware::TelemetryLog> recording;
+  RemoteResult result;
+  uint32_t every_ticks = 1;
+  std::size_t frame_bytes = 0;
+  LinkWatch watch{1s, 20};
+  StopResend stop{stop_resend_interval};
+  Clock::time_point stop_first_sent{}, start_sent_at{}, interrupted_at{};
+  bool start_sent = false, scripted_start_done = false, have_tick = false;
+  uint32_t last_tick = 0;
+  double last_time_s = 0;
+  flight::FirmwareState last_state = flight::FirmwareState::boot;
+  std::optional<unsigned> requested_controller;
+  double round_trip_ms = -1;
+  uint64_t acks = 0, invalid = 0;
+  Clock::time_point next_connect{};
+  firmware::LinkCounts closed;  // of the links closed so far
+  link::Telemetry telemetry;
+  std::vector<double> row;
+
+  // ---- connecting ----
+  // One attempt: open, identify. False (and no link) when the board is not there yet.
+  bool try_connect(std::string& why) {
+    try {
+      auto l = std::make_unique<firmware::BoardLink>(
+          options.open(), firmware::LinkHandlers{[this](const link::Text& t) { on_text(t); },
+                                                 [this](const link::Ack& a) { on_ack(a); }});
+      l->send(link::Identify{});
+      firmware::BoardIdentity id = l->identity(identify_timeout);
+      link = std::move(l);
+      if (hub && !same_board(identity, id))
+        throw Error(fmt::format("another board answered on the {}: image {} ({}) where the station began with image "
+                                "{} ({}); start a new station for it", options.link, Hub::fmt_hex(id.hello.image_id),
+                                id.hello.scenario, Hub::fmt_hex(identity.hello.image_id), identity.hello.scenario));
+      identity = std::move(id);
+      return true;
+    } catch (const firmware::LinkClosed& e) {
+      why = e.what();
+    } catch (const Error& e) {
+      if (hub && std::string_view(e.what()).starts_with("another board")) throw;
+      if (!std::string_view(e.what()).starts_with("the board sent no")) throw;  // not worth retrying
+      why = e.what();
+    }
+    link.reset();
+    return false;
+  }
+
+  void configure_telemetry() {
+    uint64_t mask = 0;
+    for (std::size_t s = 0; s < std::min<std::size_t>(identity.signal_names.size(), 64); ++s) mask |= uint64_t(1) << s;
+    link->send(link::ConfigureTelemetry{uint16_t(every_ticks), mask});
+  }
+
+  void first_connection() {
+    std::string why;
+    bool said = false;
+    while (!try_connect(why)) {
+      if (interrupted()) throw Error(fmt::format("interrupted while waiting for the board on the {}", options.link));
+      if (!said) {
+        fmt::print("waiting for the board on the {} ({}); Ctrl-C gives up\n", options.link, why);
+        std::fflush(stdout);
+        said = true;
+      }
+      std::this_thread::sleep_for(reconnect_interval);
+    }
+    const double rate_hz = identity.hello.rate_hz;
+    const uint32_t signals = uint32_t(identity.signal_names.size());
+    frame_bytes = link::telemetry_max_wire(signals);
+    const double line = options.link_bytes_per_s > 0 ? options.link_bytes_per_s : firmware::nano33ble_baud / 10.0;
+    every_ticks = options.telemetry_every_ticks
+                      ? *options.telemetry_every_ticks
+                      : firmware::telemetry_budget(uint32_t(line * 10), rate_hz, signals).every_ticks;
+    watch = LinkWatch(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(every_ticks / rate_hz)),
+                      options.lost_after_frames);
+    BoardInfo info = board_info(identity, board_name(identity.hello.board));
+    info.link = options.link;
+    info.link_bytes_per_s = line;
+    info.flight_rate_hz = rate_hz;
+    info.start_at_tick = options.start_at_tick;
+    hub = std::make_unique<Hub>(std::move(info), options.sample_capacity);
+    row.resize(hub->info().channels.size());
+    hub->update([&](LiveState& live, LinkCounters&) {
+      live.active_controller = identity.hello.active_controller;
+      live.state = flight::state_name(identity.hello.state);
+      live.link_state = "alive";
+      live.lost_after_s = std::chrono::duration<double>(watch.lost_after()).count();
+      live.telemetry_every_ticks = every_ticks;
+      live.telemetry_frame_bytes = frame_bytes;
+    });
+    open_recording(out);
+    configure_telemetry();
+    if (options.controller_slot) {
+      const auto& plugins = hub->info().plugins;
+      const auto chosen = std::find_if(plugins.begin(), plugins.end(), [&](const PluginEntry& p) {
+        return p.slot == *options.controller_slot && (p.role == "controller" || p.role == "recovery_controller");
+      });
+      if (chosen == plugins.end())
+        throw Error(fmt::format("--controller '{}': the board has no controller in that slot", *options.controller_slot));
+      select_controller(chosen->index);
+    }
+  }
+
+  void open_recording(const fs::path& folder) {
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    recording = std::make_unique<firmware::TelemetryLog>(folder / "log.ulg", identity.hello, identity.hello.rate_hz,
+                                                        every_ticks, identity.signal_names, identity.signal_units);
+    result.recordings.push_back(folder / "log.ulg");
+  }
+
+  void finish_recording() {
+    if (!recording) return;
+    result.telemetry = recording->counts();
+    recording->finish();
+    recording.reset();
+  }
+
+  // The link closed: reopen it every reconnect_interval; the same board goes on.
+  void reconnect(Clock::time_point now) {
+    if (now < next_connect) return;
+    next_connect = now + reconnect_interval;
+    std::string why;
+    if (!try_connect(why)) return;
+    ++result.reconnects;
+    configure_telemetry();
+    hub->update([&](LiveState& live, LinkCounters&) { live.reconnects = result.reconnects; });
+    text("info", "station", fmt::format("reconnected to the board on the {}", options.link));
+  }
+
+  void link_closed(const std::string& why) {
+    const firmware::LinkCounts c = link->counts();
+    closed.frames += c.frames;
+    closed.bytes += c.bytes;
+    closed.rejected += c.rejected;
+    link.reset();
+    next_connect = Clock::now() + reconnect_interval;
+    hub->update([](LiveState& live, LinkCounters&) { live.link_state = "lost"; });
+    text("warning", "station", fmt::format("link closed: {}; reconnecting every {} ms", why, reconnect_interval.count()));
+  }
+
+  template <class Message>
+  bool send(const Message& m) {
+    if (!link) return false;
+    try {
+      link->send(m);
+      return true;
+    } catch (const firmware::LinkClosed& e) {
+      link_closed(e.what());
+      return false;
+    }
+  }
+
+  // ---- commands ----
+  void select_controller(unsigned plugin) {
+    requested_controller = plugin;
+    send(link::SelectController{uint8_t(plugin)});
+  }
+
+  void send_start() {
+    if (!send(link::Start{})) return;
+    start_sent = true;
+    start_sent_at = Clock::now();
+    result.events.start_sent_before_tick = last_tick + 1;
+    hub->update([&](LiveState& live, LinkCounters&) {
+      live.started = true;
+      live.start_sent_before_tick = last_tick + 1;
+    });
+  }
+
+  void begin_stop(const std::string& source) {
+    if (stop.requested()) return;
+    stop.request();
+    result.events.stop_source = source;
+    result.events.stop_sent_before_tick = last_tick + 1;  // the board's latest tick we know of, + 1
+    result.events.stop_sent_at_s = last_time_s;
+    stop_first_sent = Clock::now();
+    text("warning", "station", fmt::format("emergency stop ({}) sent after telemetry tick {}", source, last_tick));
+  }
+
+  void handle_commands(Clock::time_point now) {
+    if (interrupted() && !stop.requested()) begin_stop("Ctrl-C");
+    const Hub::Commands c = hub->take_commands();
+    if (c.stop) begin_stop(c.stop_source);
+    if (c.select_controller) {
+      if (start_sent) text("warning", "station", "the controller is chosen before start only");
+      else select_controller(*c.select_controller);
+    }
+    if (c.telemetry_every_ticks && *c.telemetry_every_ticks != every_ticks) {
+      every_ticks = *c.telemetry_every_ticks;
+      recording->set_every_ticks(every_ticks);
+      watch.set_frame_period(std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(every_ticks / identity.hello.rate_hz)));
+      configure_telemetry();
+      hub->update([&](LiveState& live, LinkCounters&) {
+        live.telemetry_every_ticks = every_ticks;
+        live.lost_after_s = std::chrono::duration<double>(watch.lost_after()).count();
+      });
+    }
+    if (c.start && !start_sent && !stop.requested()) send_start();
+    if (stop.due(now) && send(link::Stop{})) {
+      stop.sent(now);
+      result.events.stop_sends = stop.sends();
+      hub->update([&](LiveState& live, LinkCounters&) {
+        live.stop_requested = true;
+        live.stop_source = result.events.stop_source;
+        live.stop_sent_before_tick = result.events.stop_sent_before_tick;
+        live.stop_sends = stop.sends();
+      });
+    }
+  }
+
+  // ---- frames ----
+  void on_ack(const link::Ack& ack) {
+    ++acks;
+    const bool accepted = ack.status == link::ack_status::accepted;
+    if (ack.command == link::Type::stop && accepted && !stop.is_acknowledged()) {
+      stop.acknowledged();
+      result.events.stop_acknowledged = true;
+      result.events.stop_acknowledged_before_tick = last_tick + 1;
+      round_trip_ms = std::chrono::duration<double, std::milli>(Clock::now() - stop_first_sent).count();
+      if (hub) hub->update([](LiveState& live, LinkCounters&) { live.stop_acknowledged = true; });
+    } else if (ack.command == link::Type::select_controller && accepted && requested_controller && hub) {
+      const PluginEntry& p = hub->info().plugins.at(*requested_controller);
+      result.events.controller_slot = p.slot;
+      hub->update([&](LiveState& live, LinkCounters&) { live.active_controller = p.index; });
+      text("info", "station", fmt::format("the board flies with {} '{}'", p.slot, p.id));
+    } else if (ack.command == link::Type::start && accepted) {
+      round_trip_ms = std::chrono::duration<double, std::milli>(Clock::now() - start_sent_at).count();
+    } else if (!accepted) {
+      text("warning", "station", fmt::format("the board refused command 0x{:02x} (status {})", unsigned(ack.command), ack.status));
+    }
+  }
+
+  void on_text(const link::Text& t) {
+    const std::string who = t.plugin < identity.plugins.size()
+                                ? fmt::format("{} '{}'", identity.plugins[t.plugin].slot, identity.plugins[t.plugin].id)
+                                : std::string("board");
+    text(level_name(t.level), who, t.text);
+    if (t.level >= GNC_LOG_WARNING && !hub) fmt::print(stderr, "gnclab: board: {}\n", t.text);
+  }
+
+  void text(std::string level, std::string who, std::string message) {
+    // The station's own news (link lost, back, reconnected, the stop) on the terminal too.
+    if (who == "station") {
+      fmt::print("station: {}\n", message);
+      std::fflush(stdout);
+    }
+    if (hub) hub->add_text(std::move(level), std::move(who), std::move(message), last_time_s);
+  }
+
+  void on_frame(const link::Frame& f, Clock::time_point now) {
+    if (f.type != link::Type::telemetry) {
+      link::Hello hello;
+      if (f.type == link::Type::hello && link::decode(f, hello) && hello.image_id != identity.hello.image_id)
+        throw Error(fmt::format("another board answered on the {}: image {} where the station began with image {}; "
+                                "start a new station for it", options.link, Hub::fmt_hex(hello.image_id),
+                                Hub::fmt_hex(identity.hello.image_id)));
+      if (f.type != link::Type::hello && f.type != link::Type::plugin_info && f.type != link::Type::signal_info) ++invalid;
+      return;
+    }
+    if (!link::decode(f, telemetry)) {
+      ++invalid;
+      return;
+    }
+    if (have_tick && telemetry.tick < last_tick) {  // the board restarted: a new flight, a new recording
+      finish_recording();
+      open_recording(out / fmt::format("restart-{}", result.recordings.size() + 1));
+      text("warning", "station", fmt::format("the board restarted (tick {} after {}): recording into {}", telemetry.tick,
+                                             last_tick, result.recordings.back().string()));
+      start_sent = false;  // the page may start it again; a scripted start is for the first flight only
+      scripted_start_done = true;
+    }
+    const bool was_lost = watch.update(now) == LinkWatch::State::lost;
+    watch.frame(now);
+    if (was_lost) {
+      hub->update([](LiveState& live, LinkCounters&) { live.link_state = "alive"; });
+      text("info", "station", "link back");
+    }
+    have_tick = true;
+    last_tick = telemetry.tick;
+    last_time_s = double(telemetry.tick) / identity.hello.rate_hz;
+    last_state = telemetry.state;
+    recording->record(telemetry, link->frame_wire_bytes());
+    telemetry_row(telemetry, identity.hello.rate_hz, identity.signal_names.size(), row.data());
+    hub->publish(row.data());
+    if (options.start_at_tick && !scripted_start_done && !start_sent && !stop.requested() &&
+        telemetry.tick >= *options.start_at_tick &&
+        telemetry.state == flight::FirmwareState::waiting_for_start)
+      send_start();
+  }
+
+  void publish_status(Clock::time_point now) {
+    const LinkWatch::State before = watch.update(now);
+    const uint64_t losses = watch.losses();
+    if (before == LinkWatch::State::lost && losses > result.link_losses) {
+      result.link_losses = losses;
+      text("warning", "station", fmt::format("link lost: no frame for {} telemetry periods ({:.2f} s)",
+                                             watch.lost_after_frames(),
+                                             std::chrono::duration<double>(watch.lost_after()).count()));
+    }
+    const firmware::LinkCounts counts = link ? link->counts() : firmware::LinkCounts{};
+    const firmware::TelemetryCounts t = recording ? recording->counts() : firmware::TelemetryCounts{};
+    hub->update([&](LiveState& live, LinkCounters& l) {
+      live.tick = last_tick;
+      live.time_s = last_time_s;
+      live.mode = have_tick ? flight::mode_name(telemetry.mode) : live.mode;
+      live.state = have_tick ? flight::state_name(last_state) : live.state;
+      if (before == LinkWatch::State::lost) live.link_state = "lost";
+      live.link_losses = losses;
+      live.telemetry_missed = t.missed;
+      l.frames = closed.frames + counts.frames;
+      l.bytes = closed.bytes + counts.bytes;
+      l.rejected = closed.rejected + counts.rejected;
+      if (link && counts.frames) l.last_frame = counts.last_frame;
+      l.invalid = invalid;
+      l.acks = acks;
+      l.last_ack_round_trip_ms = round_trip_ms;
+    });
+  }
+};
+
+RemoteBoard::RemoteBoard(RemoteOptions options, fs::path out, std::function<bool()> interrupted)
+    : s_(std::make_unique<State>()) {
+  s_->options = std::move(options);
+  s_->out = std::move(out);
+  s_->interrupted = std::move(interrupted);
+  s_->first_connection();
+}
+
+RemoteBoard::~RemoteBoard() = default;
+
+Hub& RemoteBoard::hub() { return *s_->hub; }
+
+RemoteResult RemoteBoard::run() {
+  State& s = *s_;
+  Clock::time_point last_status{};
+  for (;;) {
+    const Clock::time_point now = Clock::now();
+    s.handle_commands(now);
+    if (s.interrupted()) {
+      // Ends once the board's telemetry shows its motors off (shutdown), so the recording
+      // holds it; or after 1 s without (a board that stopped talking).
+      if (s.interrupted_at == Clock::time_point{}) s.interrupted_at = now;
+      if ((s.stop.is_acknowledged() && s.last_state == flight::FirmwareState::shutdown) || now - s.interrupted_at > 1s)
+        break;
+    }
+    if (s.options.exit_when_done && s.have_tick && s.last_state == flight::FirmwareState::shutdown &&
+        (!s.stop.requested() || s.stop.is_acknowledged()))
+      break;
+    if (!s.link) {
+      s.reconnect(now);
+      if (!s.link) s.hub->wait_for_command(now + 20ms);
+    } else {
+      try {
+        // Every frame waiting, then the page's commands again: a stop never waits behind a burst.
+        for (const link::Frame* f = s.link->poll(20ms); f; f = s.link->poll(0ms)) s.on_frame(*f, Clock::now());
+      } catch (const firmware::LinkClosed& e) {
+        s.link_closed(e.what());
+      }
+    }
+    if (now - last_status >= 50ms) {
+      s.publish_status(now);
+      last_status = now;
+    }
+  }
+  s.publish_status(Clock::now());
+  s.finish_recording();
+  s.result.interrupted = s.interrupted();
+  s.result.board_shut_down = s.have_tick && s.last_state == flight::FirmwareState::shutdown;
+  s.result.link_losses = s.watch.losses();
+  return s.result;
+}
+
+}  // namespace gnc::station
