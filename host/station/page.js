@@ -1,7 +1,8 @@
 // The station's page: one WebSocket (same host, the URL's token) brings the board's hello, then
 // every 50 ms the state, link health, new sample rows and board texts; the page sends
 // {"type": "start"} (controlling page only, after a confirmation), {"type": "select_controller",
-// "index": N} (controlling page, before start) and {"type": "stop"}.
+// "index": N} (controlling page, before start), {"type": "configure_telemetry", "every_ticks": N}
+// (controlling page, a free-running board) and {"type": "stop"}.
 // window.station exposes what the page holds, for the browser test.
 "use strict";
 (() => {
@@ -22,7 +23,9 @@
   $("stop").addEventListener("click", sendStop);
   document.addEventListener("keydown", e => {
     if (e.key === " " || e.key === "Escape") {
-      if (e.target && e.target.tagName === "INPUT" && e.key === " ") return;  // typing a filter
+      // A space typed into the channel filter is text; on anything else (a checkbox just clicked,
+      // a select) it is the stop.
+      if (e.key === " " && e.target && e.target.tagName === "INPUT" && e.target.type === "text") return;
       e.preventDefault();
       sendStop();
     }
@@ -35,6 +38,10 @@
   $("controller").addEventListener("change", () => {
     if (!S.control) return;
     ws.send(JSON.stringify({type: "select_controller", index: Number($("controller").value)}));
+  });
+  $("every").addEventListener("change", () => {
+    if (!S.control) return;
+    ws.send(JSON.stringify({type: "configure_telemetry", every_ticks: Number($("every").value)}));
   });
   $("pause").addEventListener("click", () => {
     paused = !paused;
@@ -57,11 +64,23 @@
   function onHello(h) {
     S.hello = h;
     channels = h.channels;
-    text($("scenario"), `${h.scenario} - rate ${h.rate}x`);
+    S.free = h.link !== "lockstep";  // a board that flies on its own: its telemetry, its link's health
+    text($("scenario"), S.free ? `${h.scenario} - over the ${h.link}` : `${h.scenario} - rate ${h.rate}x`);
     const b = $("board");
     b.replaceChildren();
     row(b, "board", h.board); row(b, "image", h.image_id); row(b, "flight rate", `${h.flight_rate_hz} Hz`);
-    row(b, "duration", `${h.duration_s} s`); row(b, "signals", String(h.signals.length));
+    if (S.free) row(b, "link", `${h.link} (${fixed(h.link_bytes_per_s / 1000, 1)} KB/s)`);
+    else row(b, "duration", `${h.duration_s} s`);
+    row(b, "signals", String(h.signals.length));
+    for (const r of document.querySelectorAll(".free")) r.hidden = !S.free;
+    const every = $("every");
+    every.replaceChildren();
+    for (const n of [1, 2, 3, 4, 6, 12, 24, 60]) {
+      const o = document.createElement("option");
+      o.value = String(n);
+      text(o, `every ${n} ticks (${fixed(h.flight_rate_hz / n, 1)} Hz)`);
+      every.append(o);
+    }
     const p = $("plugins");
     p.replaceChildren();
     for (const pl of h.plugins) row(p, pl.slot, pl.id);
@@ -153,9 +172,25 @@
     const sel = $("controller");
     sel.disabled = !S.control || s.started || s.stop_requested || s.ended || sel.options.length < 2;
     if (s.active_controller !== null && document.activeElement !== sel) sel.value = String(s.active_controller);
+    const lost = S.free && s.link_state !== "alive" && !s.ended;
+    $("lost").hidden = !lost;
+    if (S.free) {
+      const t = s.telemetry;
+      text($("linkstate"), `${s.link_state} (lost after ${fixed(s.lost_after_s, 2)} s without a frame; lost ${s.link_losses}x, reconnected ${s.reconnects}x)`);
+      text($("telemetry"), `every ${t.every_ticks} ticks, frames up to ${t.frame_bytes} B; ${t.missed} missed`);
+      const every = $("every");
+      every.disabled = !S.control || s.ended;
+      if (document.activeElement !== every) {
+        if (![...every.options].some(o => o.value === String(t.every_ticks))) {
+          const o = document.createElement("option");
+          o.value = String(t.every_ticks); text(o, `every ${t.every_ticks} ticks`); every.append(o);
+        }
+        every.value = String(t.every_ticks);
+      }
+    }
     const badge = $("connection");
-    badge.className = "badge " + (s.held ? "held" : "ok");
-    text(badge, s.ended ? "flight over" : s.held ? "waiting for start" : "live");
+    badge.className = "badge " + (lost ? "bad" : s.held ? "held" : "ok");
+    text(badge, s.ended ? "flight over" : lost ? "link lost" : s.held ? "waiting for start" : "live");
     if (s.ended) { $("ended").hidden = false; text($("ended"), `Flight over: ${s.end_summary}`); }
   }
 

@@ -45,6 +45,7 @@ int main() {
   hello.state = flight::FirmwareState::boot;
   hello.image_id = image_id;
   hello.plugin_count = uint8_t(plugins);
+  hello.rate_hz = 119.0f;
   send(hello);
   for (uint8_t p = 0; p < hello.plugin_count; ++p) {
     link::PluginInfo info;

@@ -120,6 +120,7 @@ TEST_CASE("firmware link: every message survives encode and decode unchanged") {
   h.plugin_count = 5;
   h.signal_count = 2;
   h.active_controller = 3;
+  h.rate_hz = 119.0f;
   std::strcpy(h.scenario, "Hover and waypoints");
   const link::Hello h2 = round_trip(h);
   CHECK(std::memcmp(&h, &h2, sizeof h) == 0);

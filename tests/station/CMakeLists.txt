@@ -67,6 +67,10 @@ foreach(case tcp serial reconnect)
   set_tests_properties(station.free_running_board.${case} PROPERTIES LABELS firmware WORKING_DIRECTORY
     "${PROJECT_SOURCE_DIR}" ENVIRONMENT "GNC_PLUGIN_PATH=" TIMEOUT 300 RESOURCE_LOCK firmware_demo_sitl)
 endforeach()
+add_test(NAME station.free_running_board_page_in_headless_chromium
+  COMMAND bash "${here}/free_running_browser.sh" $<TARGET_FILE:gnclab> "${image}" "${out}/free_running_browser")
+set_tests_properties(station.free_running_board_page_in_headless_chromium PROPERTIES LABELS browser WORKING_DIRECTORY
+  "${PROJECT_SOURCE_DIR}" ENVIRONMENT "GNC_PLUGIN_PATH=" TIMEOUT 300 RESOURCE_LOCK firmware_demo_sitl)
 add_test(NAME station.error_connect_malformed COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
   "--connect 'localhost': give HOST:PORT" -- $<TARGET_FILE:gnclab> station --connect localhost -o "${out}/malformed")
 add_test(NAME station.error_serial_missing COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
