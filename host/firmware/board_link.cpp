@@ -1,5 +1,6 @@
 #include "firmware/board_link.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <fstream>
 
@@ -84,13 +85,14 @@ const link::Frame* BoardLink::take_buffered() {
 
 const link::Frame* BoardLink::poll(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  for (;;) {
+  for (bool first = true;; first = false) {
     if (const link::Frame* f = take_buffered()) return f;
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    if (left <= 0ms) return nullptr;
+    if (left <= 0ms && !first) return nullptr;  // (a zero timeout still reads what has arrived, once)
     at_ = 0;
-    got_ = stream_->read(buffer_, sizeof buffer_, left);
+    got_ = stream_->read(buffer_, sizeof buffer_, std::max(left, 0ms));
     counts_.bytes += got_;
+    if (!got_ && left <= 0ms) return nullptr;
   }
 }
 

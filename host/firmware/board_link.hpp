@@ -67,7 +67,7 @@ class BoardLink {
   // when none comes within `timeout` (naming `waiting_for`) or the board speaks another
   // protocol version.
   const link::Frame& next_frame(std::chrono::milliseconds timeout, const char* waiting_for);
-  // The same, nullptr when none came within `timeout`.
+  // The same, nullptr when none came within `timeout` (0: what has arrived).
   const link::Frame* poll(std::chrono::milliseconds timeout);
   LinkCounts counts() const;
   // The wire bytes of the frame next_frame returned last (since the delimiter before it).

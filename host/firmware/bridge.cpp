@@ -30,11 +30,13 @@ class Bridge final : public BridgedBoard {
   }
 
   flight::TickResult step(const flight::TickInput& in, flight::TickOutput& out) override {
-    // Until the tick is due, the ground's commands go to the board as they come.
+    // Until the tick is due, the ground's commands go to the board, and its acks and texts to
+    // the ground, as they come (within 2 ms: the two links are polled in turn).
     const Clock::time_point due = pacer_.due(in.time_s, Clock::now());
     for (Clock::time_point now = Clock::now();; now = Clock::now()) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(due - now);
-      from_ground(std::clamp(left, 0ms, 20ms));
+      from_ground(std::clamp(left, 0ms, 2ms));
+      while (const link::Frame* f = lockstep_.link().poll(0ms)) up_frame(*f);
       if (left <= 0ms) break;
     }
     if (options_.baud)

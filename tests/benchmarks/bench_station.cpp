@@ -7,6 +7,10 @@
 //   2. Stop latency, at real time (--rate 1): the stop requested as from the page 1 s after
 //      take-off; the wall time to the board's ack, and the flight ticks from the stop to motor
 //      commands of 0 (from the station's own samples of the board's motor frames).
+//   3. A board that flies on its own (gnclab station --connect to gnclab firmware bridge, in
+//      this process over loopback TCP, the line unlimited): the telemetry the station sustains
+//      with every channel in every tick's frame, at real time and faster, frames missed; and the
+//      emergency stop's round trip to the board's ack through the bridge, SITL and PIL (QEMU).
 //   bench_station [--repeat N]   (stop measurements, default 3; about 7 s of wall time each)
 #include <utility>
 #include <boost/asio.hpp>
@@ -23,6 +27,8 @@
 #include "plugins/registry.hpp"
 #include "run/log_files.hpp"
 #include "run/simulation.hpp"
+#include "firmware/bridge.hpp"
+#include "station/remote_board.hpp"
 #include "station/server.hpp"
 #include "station/station_board.hpp"
 
@@ -163,6 +169,51 @@ void stop_latency(const scenario::Scenario& base, const firmware::BuiltImage& im
              1000.0 / base.flight.rate_hz);
 }
 
+// The board behind an in-process bridge at `rate`, the station connected over TCP with
+// telemetry every tick; the stop sent 2 s after take-off.
+void free_running(const scenario::Scenario& base, const firmware::BuiltImage& image, const fs::path& out,
+                  const char* label, double rate, double duration_s = 9.0) {
+  scenario::Scenario sc = base;
+  sc.simulation.duration_s = duration_s;
+  const double stop_at_s = duration_s - 2.0;
+  const auto uplink = firmware::listen_tcp("127.0.0.1:0");
+  const auto board = firmware::start_bridge(sc, image, out / "bridge", *uplink, {rate, 0, 1024});
+  std::thread flight([&] {
+    const run::RunLogFiles logs(sc, out / "bridge", sc.output.log);
+    run::simulate(sc, logs.logs(), *board);
+  });
+  station::RemoteOptions options;
+  const std::string where = uplink->describe();
+  options.open = [where] { return firmware::connect_tcp(where, 2s); };
+  options.link = "tcp " + where;
+  options.link_bytes_per_s = 1e9;  // unlimited: every tick's frame
+  options.telemetry_every_ticks = 1;
+  options.start_at_tick = 0;
+  std::atomic<station::Hub*> hub{nullptr};
+  Clock::time_point stopped{};
+  station::RemoteBoard station(options, out / "station", [&] {
+    station::Hub* h = hub.load();
+    if (!h) return false;
+    const station::LiveState live = h->live();
+    if (live.time_s < stop_at_s) return false;
+    if (stopped == Clock::time_point{}) stopped = Clock::now();
+    return true;
+  });
+  hub = &station.hub();
+  const Clock::time_point first = Clock::now();  // connected: the board's frames from here on
+  const station::RemoteResult r = station.run();
+  const station::LinkCounters link = station.hub().link_counters();
+  flight.join();
+  const double wall_s = std::chrono::duration<double>(stopped - first).count();
+  const double frames_per_s = double(r.telemetry.frames) / wall_s;
+  fmt::print("free-running {} board at rate {:g}x, telemetry every tick ({} channels): {:.0f} frames/s, {:.1f} KB/s "
+             "({} frames, {} missed, {} rejected; {}); stop acknowledged {:.3f} ms after it was sent{}\n",
+             label, rate, station.hub().info().channels.size(), frames_per_s,
+             double(r.telemetry.bytes) / wall_s / 1000, r.telemetry.frames, r.telemetry.missed, link.rejected,
+             rate > 1000 ? std::string("unpaced: the bridge's lockstep flight is the limit")
+                         : fmt::format("the board sends {:.0f} frames/s", sc.flight.rate_hz * rate), link.last_ack_round_trip_ms, r.events.stop_acknowledged ? "" : " (NOT acknowledged)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -180,6 +231,13 @@ int main(int argc, char** argv) {
     const firmware::BuiltImage image = firmware::build_image(sc, firmware::Board::sitl, out / "image");
     throughput(sc, image, out / "throughput");
     stop_latency(sc, image, out / "stop", repeat);
+    for (double rate : {1.0, 10.0}) free_running(sc, image, out / "free_running", "sitl", rate);
+    // Unpaced: as fast as the bridge flies it; what the station cannot take is missed.
+    free_running(sc, image, out / "free_running", "sitl", 1e6, 60.0);
+    fmt::print("building the demo's qemu-an386 image in {} ...\n", (out / "pil-image").string());
+    std::fflush(stdout);
+    const firmware::BuiltImage pil = firmware::build_image(sc, firmware::Board::qemu_an386, out / "pil-image");
+    free_running(sc, pil, out / "free_running_pil", "qemu-an386", 0.5);  // QEMU carries ~80 ticks/s
   } catch (const Error& e) {
     fmt::print(stderr, "bench_station: {}\n", e.what());
     return 1;

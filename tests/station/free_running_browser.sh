@@ -12,7 +12,7 @@ rm -rf "$out" && mkdir -p "$out"
 "$gnclab" firmware bridge scenarios/demo/hover_waypoints.toml --image "$image" --tcp 127.0.0.1:0 --rate 2 \
   --baud 115200 --duration 60 -o "$out/bridge" >"$out/bridge.txt" 2>&1 &
 bridge=$!
-trap 'kill -CONT $bridge 2>/dev/null; kill $bridge ${station:-} 2>/dev/null || true' EXIT
+trap 'kill -CONT $bridge 2>/dev/null || true; kill $bridge ${station:-} 2>/dev/null || true' EXIT
 where=""
 for _ in $(seq 600); do
   where=$(grep -o "link at 127.0.0.1:[0-9]*" "$out/bridge.txt" | cut -d' ' -f3 || true)
