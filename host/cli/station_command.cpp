@@ -47,7 +47,17 @@ Writes DIR/log.ulg, DIR/metrics.json and DIR/board.log as gnclab firmware sitl d
 DIR/station.json (the start and stop ticks); default DIR: out/<scenario>-station.
 Exit codes: 0 success, 1 bad input or a failed build, 2 bad command line, 3 the flight ended
 early (a crash after an emergency stop in the air included), 130 Ctrl-C during the flight
-(143 SIGTERM, which also sends the stop).)";
+(143 SIGTERM, which also sends the stop).
+
+A board that flies on its own: --serial DEVICE [--baud N] (a real board; 8N1; a second station
+on the device is refused) or --connect HOST:PORT (a board bridged to TCP, e.g. by gnclab
+firmware bridge). The station asks the board what it is (identify), sets its telemetry to the
+fewest ticks the line carries (--telemetry N, or the page, to choose), records every frame into
+DIR/log.ulg (default DIR: out/station) and plots it; start, the controller choice and the stop
+go to the board (the stop again every 100 ms until acknowledged). "Link lost" after
+--lost-after N telemetry periods without a frame; a closed link is reopened every 0.5 s; a
+board that restarted is recorded into DIR/restart-<n>/log.ulg. Exit code 3: a stop the board
+never acknowledged.)";
 
 namespace {
 
@@ -298,8 +308,19 @@ Action add_station_command(CLI::App& gnclab) {
       ->type_name("N")
       ->check(CLI::Range(2, 100000));
   cmd->footer(station_footer);
-  return [a, sitl, pil, pil_scenario, serial, connect] {
-    if (*serial || *connect) return remote_main(*a);
+  return [a, cmd, sitl, pil, pil_scenario, serial, connect] {
+    // What belongs to one kind of board is refused with the other, never ignored.
+    const bool free_running = *serial || *connect;
+    for (const char* lockstep_only : {"--variant", "--seed", "--duration", "--image", "--rate"})
+      if (free_running && cmd->count(lockstep_only))
+        throw UsageError{fmt::format("{} is for a board in the simulator's loop (--sitl, --pil): a board on --serial "
+                                     "or --connect flies its own image", lockstep_only)};
+    for (const char* free_only : {"--telemetry", "--lost-after"})
+      if (!free_running && cmd->count(free_only))
+        throw UsageError{fmt::format("{} is for a board that flies on its own (--serial, --connect): a board in the "
+                                     "simulator's loop sends every tick", free_only)};
+    if (cmd->count("--baud") && !*serial) throw UsageError{"--baud is the serial line's speed: give --serial DEVICE"};
+    if (free_running) return remote_main(*a);
     if (!*sitl && !*pil)
       throw UsageError{"give the board: --sitl SCENARIO, --pil SCENARIO, --serial DEVICE or --connect HOST:PORT"};
     if (*pil) {

@@ -76,6 +76,12 @@ add_test(NAME station.error_connect_malformed COMMAND "${PROJECT_SOURCE_DIR}/tes
 add_test(NAME station.error_serial_missing COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 1
   "cannot open the serial device '/dev/gnclab-no-such-port'" -- $<TARGET_FILE:gnclab> station --serial
   /dev/gnclab-no-such-port -o "${out}/missing_port")
+add_test(NAME station.usage_lockstep_option_with_a_free_running_board COMMAND
+  "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 2 "--rate is for a board in the simulator's loop" --
+  $<TARGET_FILE:gnclab> station --connect 127.0.0.1:5760 --rate 2)
+add_test(NAME station.usage_baud_without_serial COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 2
+  "--baud is the serial line's speed: give --serial DEVICE" -- $<TARGET_FILE:gnclab> station --connect 127.0.0.1:5760
+  --baud 9600)
 add_test(NAME firmware.usage_bridge_needs_a_link COMMAND "${PROJECT_SOURCE_DIR}/tests/cli/expect_error.sh" 2
   "give where the link goes: --tcp ADDR:PORT or --pty PATH" -- $<TARGET_FILE:gnclab> firmware bridge
   scenarios/demo/hover_waypoints.toml)
@@ -89,5 +95,6 @@ add_test(NAME station.error_bad_listen_address COMMAND "${PROJECT_SOURCE_DIR}/te
   "--listen 'nowhere' is not an IP address" -- $<TARGET_FILE:gnclab> station --sitl scenarios/demo/hover_waypoints.toml
   --listen nowhere -o "${out}/listen")
 set_tests_properties(station.help station.error_unknown_scenario station.usage_bad_rate station.error_bad_listen_address
-  station.usage_no_board station.error_connect_malformed station.error_serial_missing firmware.usage_bridge_needs_a_link
+  station.usage_no_board station.usage_lockstep_option_with_a_free_running_board station.usage_baud_without_serial
+  station.error_connect_malformed station.error_serial_missing firmware.usage_bridge_needs_a_link
   PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
