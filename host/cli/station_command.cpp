@@ -19,6 +19,7 @@
 #include "station/access.hpp"
 #include "station/events_file.hpp"
 #include "station/server.hpp"
+#include "station/board_view.hpp"
 #include "station/remote_board.hpp"
 #include "station/station_board.hpp"
 #include "firmware/byte_stream.hpp"
@@ -162,7 +163,7 @@ int station_main(const StationArgs& a) {
   station::write_events_file(out / "station.json", events, board->hub().live(), board->hub().link_counters(),
                              board->hub().info());
   fmt::print("{} (station): {}\n", sc.name, summary);
-  for (const std::string& w : board->warnings()) fmt::print(stderr, "gnclab: warning: {}\n", w);
+  for (const std::string& w : board->warnings()) fmt::print(stderr, "gnclab: warning: {}\n", station::printable(w));
   fmt::print("wrote {}\n", out.string());
   std::fflush(stdout);
   if (a.exit_when_done) std::this_thread::sleep_for(1s);  // the pages' last update shows the end
@@ -218,8 +219,9 @@ int remote_main(const StationArgs& a) {
   const station::Hub& hub = board.hub();
   const station::LiveState at_start = hub.live();
   station::Server server(board.hub(), a.listen, a.port, station::random_token());
+  const std::string scenario_name = station::printable(hub.info().scenario);  // the board's word
   fmt::print("gnclab station: {} on the {} board over the {} ({} plugins), telemetry every {} ticks; open\n  {}\n",
-             hub.info().scenario, hub.info().board, options.link, hub.info().plugins.size(),
+             scenario_name, hub.info().board, options.link, hub.info().plugins.size(),
              at_start.telemetry_every_ticks, server.url());
   fmt::print("the board flies on its own: start it from the page{}; Ctrl-C sends the emergency stop\n",
              a.start_at_tick ? fmt::format(" (or at tick {})", *a.start_at_tick) : "");
@@ -237,7 +239,7 @@ int remote_main(const StationArgs& a) {
     l.end_summary = summary;
   });
   station::write_events_file(out / "station.json", r.events, live, hub.link_counters(), hub.info());
-  fmt::print("{} (station): {}\n", hub.info().scenario, summary);
+  fmt::print("{} (station): {}\n", scenario_name, summary);
   for (const fs::path& rec : r.recordings) fmt::print("wrote {}\n", rec.string());
   std::fflush(stdout);
   if (a.exit_when_done) std::this_thread::sleep_for(1s);  // the pages' last update shows the end

@@ -103,10 +103,10 @@ const link::Frame& BoardLink::next_frame(std::chrono::milliseconds timeout, cons
                             "with this gnclab (gnclab firmware build)", reader_.other_version(),
                             link::protocol_version));
   if (log_.empty())
-    throw Error(fmt::format("the board sent no {} within {:g} s over the {}", waiting_for, timeout.count() / 1000.0,
-                            stream_->describe()));
-  throw Error(fmt::format("the board sent no {} within {:g} s; see {}", waiting_for, timeout.count() / 1000.0,
-                          log_.string()));
+    throw LinkSilent(fmt::format("the board sent no {} within {:g} s over the {}", waiting_for,
+                                 timeout.count() / 1000.0, stream_->describe()));
+  throw LinkSilent(fmt::format("the board sent no {} within {:g} s; see {}", waiting_for, timeout.count() / 1000.0,
+                               log_.string()));
 }
 
 LinkCounts BoardLink::counts() const {

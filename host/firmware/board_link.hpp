@@ -38,6 +38,11 @@ struct LinkHandlers {
   std::function<void(const link::Ack&)> on_ack;
 };
 
+// The board sent nothing of what was awaited within the time allowed (the link is open).
+struct LinkSilent : Error {
+  using Error::Error;
+};
+
 // What came over the link so far.
 struct LinkCounts {
   uint64_t frames = 0, bytes = 0;
@@ -63,9 +68,9 @@ class BoardLink {
   // A frame already encoded (link::encode).
   void send_wire(const uint8_t* wire, std::size_t size) { stream_->write(wire, size); }
 
-  // The next frame that is neither text nor ack (those go to the handlers). Throws gnc::Error
-  // when none comes within `timeout` (naming `waiting_for`) or the board speaks another
-  // protocol version.
+  // The next frame that is neither text nor ack (those go to the handlers). Throws LinkSilent
+  // when none comes within `timeout` (naming `waiting_for`), gnc::Error when the board speaks
+  // another protocol version, LinkClosed when the link closed.
   const link::Frame& next_frame(std::chrono::milliseconds timeout, const char* waiting_for);
   // The same, nullptr when none came within `timeout` (0: what has arrived).
   const link::Frame* poll(std::chrono::milliseconds timeout);

@@ -30,6 +30,13 @@ const char* role_name(link::Role role) {
   return "unknown";
 }
 
+std::string printable(std::string_view text) {
+  std::string out(text);
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return out;
+}
+
 const char* level_name(int level) {
   return level >= GNC_LOG_ERROR ? "error" : level >= GNC_LOG_WARNING ? "warning" : "info";
 }

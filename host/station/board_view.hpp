@@ -6,6 +6,8 @@
 // free-running board's (its telemetry) has NaN there and for the signals it did not send.
 #pragma once
 
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/link/messages.hpp"
@@ -20,6 +22,9 @@ std::vector<Channel> sample_channels(const std::vector<Channel>& signals);
 // channels, flight rate); the caller adds the flight's settings.
 BoardInfo board_info(const firmware::BoardIdentity& id, std::string board_name);
 const char* role_name(link::Role role);
+// A board's text for a terminal: control characters (an escape sequence from a hostile or
+// broken board) shown as '?'. (The page shows text as text: no need there.)
+std::string printable(std::string_view board_text);
 const char* level_name(int level);  // a text frame's level: "info", "warning", "error"
 
 // A free-running board's telemetry frame as a row of sample_channels(`signal_count` signals).

@@ -20,6 +20,10 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// Restarts recorded apart, at most: a broken board whose ticks keep going back must not fill the
+// disk with folders; its backward frames beyond this are counted as invalid.
+constexpr std::size_t max_recordings = 100;
+
 const char* board_name(uint8_t id) {
   switch (link::BoardId(id)) {
     case link::BoardId::sitl: return "sitl";
@@ -66,7 +70,8 @@ struct RemoteBoard::State {
   std::vector<double> row;
 
   // ---- connecting ----
-  // One attempt: open, identify. False (and no link) when the board is not there yet.
+  // One attempt: open, identify. False (and no link) when the board is not there or silent;
+  // throws gnc::Error for what retrying will not fix (another board, another protocol).
   bool try_connect(std::string& why) {
     try {
       auto l = std::make_unique<firmware::BoardLink>(
@@ -78,14 +83,13 @@ struct RemoteBoard::State {
       if (hub && !same_board(identity, id))
         throw Error(fmt::format("another board answered on the {}: image {} ({}) where the station began with image "
                                 "{} ({}); start a new station for it", options.link, Hub::fmt_hex(id.hello.image_id),
-                                id.hello.scenario, Hub::fmt_hex(identity.hello.image_id), identity.hello.scenario));
+                                printable(id.hello.scenario), Hub::fmt_hex(identity.hello.image_id),
+                                printable(identity.hello.scenario)));
       identity = std::move(id);
       return true;
-    } catch (const firmware::LinkClosed& e) {
+    } catch (const firmware::LinkClosed& e) {  // not there (yet): retried
       why = e.what();
-    } catch (const Error& e) {
-      if (hub && std::string_view(e.what()).starts_with("another board")) throw;
-      if (!std::string_view(e.what()).starts_with("the board sent no")) throw;  // not worth retrying
+    } catch (const firmware::LinkSilent& e) {  // there, but not answering (yet): retried
       why = e.what();
     }
     link.reset();
@@ -283,7 +287,7 @@ struct RemoteBoard::State {
                                 ? fmt::format("{} '{}'", identity.plugins[t.plugin].slot, identity.plugins[t.plugin].id)
                                 : std::string("board");
     text(level_name(t.level), who, t.text);
-    if (t.level >= GNC_LOG_WARNING && !hub) fmt::print(stderr, "gnclab: board: {}\n", t.text);
+    if (t.level >= GNC_LOG_WARNING && !hub) fmt::print(stderr, "gnclab: board: {}\n", printable(t.text));
   }
 
   void text(std::string level, std::string who, std::string message) {
@@ -310,6 +314,10 @@ struct RemoteBoard::State {
       return;
     }
     if (have_tick && telemetry.tick < last_tick) {  // the board restarted: a new flight, a new recording
+      if (result.recordings.size() >= max_recordings) {  // a board whose ticks keep going back: not a flight
+        ++invalid;
+        return;
+      }
       finish_recording();
       open_recording(out / fmt::format("restart-{}", result.recordings.size() + 1));
       text("warning", "station", fmt::format("the board restarted (tick {} after {}): recording into {}", telemetry.tick,

@@ -9,8 +9,8 @@
 // (LinkWatch), alive again with the next frame; a link that closes (the device or the peer
 // went away) is reopened every reconnect_interval. The same board coming back goes on into the
 // same recording (the gap counted as missed frames); a board that restarted (its ticks went
-// back) is recorded anew into restart-<n>/log.ulg; another board (another image) ends the
-// station with an error.
+// back) is recorded anew into restart-<n>/log.ulg (up to 100); another board (another image)
+// ends the station with an error.
 #pragma once
 
 #include <chrono>

@@ -90,6 +90,11 @@ TEST_CASE("station: a telemetry frame's row: the truth NaN, the signals not sent
   CHECK(at("signal.c") == 9.0);
 }
 
+TEST_CASE("station: a board's text reaches the terminal without its control characters") {
+  CHECK(printable("ok \x1b[2Jcleared\r\n") == "ok ?[2Jcleared??");
+  CHECK(printable("height 1.0 m") == "height 1.0 m");
+}
+
 TEST_CASE("station: a serial device in use by another station, or missing, is refused by name") {
   const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
   REQUIRE(master >= 0);
