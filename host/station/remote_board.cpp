@@ -179,6 +179,7 @@ struct RemoteBoard::State {
   }
 
   void link_closed(const std::string& why) {
+    if (!link) return;
     const firmware::LinkCounts c = link->counts();
     closed.frames += c.frames;
     closed.bytes += c.bytes;
@@ -388,6 +389,22 @@ Hub& RemoteBoard::hub() { return *s_->hub; }
 
 RemoteResult RemoteBoard::run() {
   State& s = *s_;
+  try {
+    loop();
+  } catch (...) {
+    s.finish_recording();  // what arrived stays a complete log
+    throw;
+  }
+  s.publish_status(Clock::now());
+  s.finish_recording();
+  s.result.interrupted = s.interrupted();
+  s.result.board_shut_down = s.have_tick && s.last_state == flight::FirmwareState::shutdown;
+  s.result.link_losses = s.watch.losses();
+  return s.result;
+}
+
+void RemoteBoard::loop() {
+  State& s = *s_;
   Clock::time_point last_status{};
   for (;;) {
     const Clock::time_point now = Clock::now();
@@ -408,7 +425,9 @@ RemoteResult RemoteBoard::run() {
     } else {
       try {
         // Every frame waiting, then the page's commands again: a stop never waits behind a burst.
-        for (const link::Frame* f = s.link->poll(20ms); f; f = s.link->poll(0ms)) s.on_frame(*f, Clock::now());
+        // (A command sent while handling a frame may find the link closed: it is gone then.)
+        for (const link::Frame* f = s.link->poll(20ms); f && s.link; f = s.link ? s.link->poll(0ms) : nullptr)
+          s.on_frame(*f, Clock::now());
       } catch (const firmware::LinkClosed& e) {
         s.link_closed(e.what());
       }
@@ -418,12 +437,6 @@ RemoteResult RemoteBoard::run() {
       last_status = now;
     }
   }
-  s.publish_status(Clock::now());
-  s.finish_recording();
-  s.result.interrupted = s.interrupted();
-  s.result.board_shut_down = s.have_tick && s.last_state == flight::FirmwareState::shutdown;
-  s.result.link_losses = s.watch.losses();
-  return s.result;
 }
 
 }  // namespace gnc::station

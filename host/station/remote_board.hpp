@@ -65,10 +65,12 @@ class RemoteBoard {
 
   Hub& hub();
   // Until Ctrl-C (the stop sent, and acknowledged or 1 s passed) or, with exit_when_done, the
-  // board's shutdown. Finishes the recording. Throws gnc::Error when another board answers.
+  // board's shutdown. Finishes the recording (also when it throws gnc::Error: another board
+  // answered).
   RemoteResult run();
 
  private:
+  void loop();
   struct State;
   std::unique_ptr<State> s_;
 };

@@ -67,6 +67,11 @@ foreach(case tcp serial reconnect)
   set_tests_properties(station.free_running_board.${case} PROPERTIES LABELS firmware WORKING_DIRECTORY
     "${PROJECT_SOURCE_DIR}" ENVIRONMENT "GNC_PLUGIN_PATH=" TIMEOUT 300 RESOURCE_LOCK firmware_demo_sitl)
 endforeach()
+add_test(NAME station.free_running_board.another
+  COMMAND python3 "${here}/free_running.py" $<TARGET_FILE:gnclab> "${image}" "${out}/free_running_another" another
+    "${PROJECT_BINARY_DIR}/tests/firmware/out/faulty/sitl/image")
+set_tests_properties(station.free_running_board.another PROPERTIES LABELS firmware WORKING_DIRECTORY
+  "${PROJECT_SOURCE_DIR}" ENVIRONMENT "GNC_PLUGIN_PATH=" TIMEOUT 300 RESOURCE_LOCK "firmware_demo_sitl;firmware_faulty_sitl")
 add_test(NAME station.free_running_board_page_in_headless_chromium
   COMMAND bash "${here}/free_running_browser.sh" $<TARGET_FILE:gnclab> "${image}" "${out}/free_running_browser")
 set_tests_properties(station.free_running_board_page_in_headless_chromium PROPERTIES LABELS browser WORKING_DIRECTORY

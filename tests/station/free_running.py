@@ -1,4 +1,4 @@
-"""free_running.py GNCLAB IMAGE_DIR OUT CASE: gnclab station against a board that flies on its own.
+"""free_running.py GNCLAB IMAGE_DIR OUT CASE [OTHER_IMAGE_DIR]: gnclab station against a board that flies on its own.
 
 The board is the demo's SITL image under `gnclab firmware bridge` (the simulator flies it in
 lockstep, paced to the wall clock; its link to the station looks like a real board's, at the
@@ -13,6 +13,9 @@ nano33ble's 115200 baud). Cases:
   reconnect  the bridge killed mid-flight and started again on the same port: the station
              reconnects, records the restarted board into restart-2/log.ulg, and the first
              recording is complete.
+  another    the bridge replaced by one flying another scenario's image (OTHER_IMAGE_DIR, the
+             faulty-ESC flight's) on the same port: the station stops with one error line naming
+             both images, exit 1, its recording complete.
 """
 import csv
 import json
@@ -27,6 +30,7 @@ import threading
 import time
 
 gnclab, image, out, case = sys.argv[1:5]
+other_image = sys.argv[5] if len(sys.argv) > 5 else None
 scenario = "scenarios/demo/hover_waypoints.toml"
 os.makedirs(out, exist_ok=True)
 procs = []
@@ -65,8 +69,8 @@ def wait_for(p, pattern, timeout=60):
     fail(f"no '{pattern}' from {p.args[1:3]}:\n{output(p)}")
 
 
-def bridge(name, where, duration=40, port_flag="--tcp"):
-    p = start(["firmware", "bridge", scenario, "--image", image, port_flag, where, "--rate", "2", "--baud", "115200",
+def bridge(name, where, duration=40, port_flag="--tcp", flies=(scenario, image)):
+    p = start(["firmware", "bridge", flies[0], "--image", flies[1], port_flag, where, "--rate", "2", "--baud", "115200",
                "--duration", str(duration), "-o", os.path.join(out, name)], name)
     return p, wait_for(p, r"link at (\S+)").group(1)
 
@@ -269,5 +273,26 @@ elif case == "reconnect":
             fail(f"{log} is not a complete recording:\n{info.stdout}{info.stderr}")
         print(f"reconnect: {log}: {frames.group(1)} frames")
     print(f"reconnect: the station reconnected {events['link']['reconnects']}x to the restarted board")
+elif case == "another":
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    br, _ = bridge("bridge1", f"127.0.0.1:{port}")
+    st = station("station", ["--connect", f"127.0.0.1:{port}"])
+    wait_for(st, r"on the sitl board over")
+    time.sleep(2)
+    br.kill()
+    br.wait()
+    br2, _ = bridge("bridge2", f"127.0.0.1:{port}", flies=("scenarios/faults/faulty_esc_free_flight.toml", other_image))
+    finish(st, 1)
+    br2.kill()
+    error = [l for l in output(st).splitlines() if l.startswith("gnclab: error:")]
+    if len(error) != 1 or "another board answered" not in error[0] or "Faulty ESC" not in error[0]:
+        fail(f"the error: {error}")
+    info = subprocess.run([gnclab, "log", "info", os.path.join(out, "station", "log.ulg")], capture_output=True, text=True)
+    if info.returncode or "telemetry/frames" not in info.stdout:
+        fail(f"the recording is not complete:\n{info.stdout}{info.stderr}")
+    print(f"another: {error[0]}; the recording before it complete")
 else:
     fail("unknown case")
