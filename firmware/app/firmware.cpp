@@ -40,35 +40,43 @@ void Firmware::on_message(void* context, uint8_t plugin, gnc_log_level level, co
   static_cast<Firmware*>(context)->send(message);
 }
 
-void Firmware::send_hello() {
-  link::Hello hello;
-  hello.board = uint8_t(hal_.board());
-  hello.state = machine_.state();
-  hello.image_id = image_.image_id;
-  hello.estimated_fields = registry_.estimated_fields();
-  hello.plugin_count = uint8_t(image_.plugin_count);
-  hello.signal_count = uint8_t(registry_.signal_count());
-  hello.active_controller = active_index_;
-  hello.rate_hz = image_.flight.rate_hz;
-  std::size_t i = 0;
-  for (; image_.scenario_name[i] && i + 1 < sizeof hello.scenario; ++i)
-    hello.scenario[i] = image_.scenario_name[i];
-  send(hello);
-  for (uint32_t p = 0; p < image_.plugin_count; ++p) {
+uint32_t Firmware::identity_items() const { return 1 + image_.plugin_count + registry_.signal_count(); }
+
+void Firmware::send_identity_item(uint32_t index) {
+  if (index == 0) {
+    link::Hello hello;
+    hello.board = uint8_t(hal_.board());
+    hello.state = machine_.state();
+    hello.image_id = image_.image_id;
+    hello.estimated_fields = registry_.estimated_fields();
+    hello.plugin_count = uint8_t(image_.plugin_count);
+    hello.signal_count = uint8_t(registry_.signal_count());
+    hello.active_controller = active_index_;
+    hello.rate_hz = image_.flight.rate_hz;
+    std::size_t i = 0;
+    for (; image_.scenario_name[i] && i + 1 < sizeof hello.scenario; ++i)
+      hello.scenario[i] = image_.scenario_name[i];
+    return send(hello);
+  }
+  if (index <= image_.plugin_count) {
+    const uint32_t p = index - 1;
     link::PluginInfo info;
     info.index = uint8_t(p);
     info.role = image_.plugins[p].role;
     std::snprintf(info.slot, sizeof info.slot, "%s", image_.plugins[p].slot);
     std::snprintf(info.id, sizeof info.id, "%s", image_.plugins[p].id);
-    send(info);
+    return send(info);
   }
-  for (uint32_t s = 0; s < registry_.signal_count(); ++s) {
-    link::SignalInfo info;
-    info.index = uint8_t(s);
-    std::snprintf(info.name, sizeof info.name, "%s", registry_.signal_name(s));
-    std::snprintf(info.unit, sizeof info.unit, "%s", registry_.signal_unit(s));
-    send(info);
-  }
+  const uint32_t s = index - 1 - image_.plugin_count;
+  link::SignalInfo info;
+  info.index = uint8_t(s);
+  std::snprintf(info.name, sizeof info.name, "%s", registry_.signal_name(s));
+  std::snprintf(info.unit, sizeof info.unit, "%s", registry_.signal_unit(s));
+  send(info);
+}
+
+void Firmware::send_hello() {
+  for (uint32_t i = 0; i < identity_items(); ++i) send_identity_item(i);
 }
 
 bool Firmware::boot() {
@@ -150,8 +158,12 @@ void Firmware::handle(const link::Frame& frame) {
     case link::Type::identify: {
       link::Identify m;
       if (!link::decode(frame, m)) return;
-      send_hello();  // (the hello's state and active controller are the current ones)
-      return acknowledge(frame.type, link::ack_status::accepted);
+      acknowledge(frame.type, link::ack_status::accepted);
+      // (The hello's state and active controller are the current ones.)
+      if (before_flight) return send_hello();
+      identify_pending_ = true;  // one item after each tick's frames
+      identify_next_ = 0;
+      return;
     }
     default:
       return;  // not a request for the board: ignored
@@ -243,6 +255,10 @@ void Firmware::send_motors(uint32_t tick, const flight::TickResult& result,
   for (uint32_t s = 0; s < registry_.signal_count(); ++s) m.signals[s] = registry_.signal_values()[s];
   send(m);
   if (telemetry_every_ && ++ticks_ % telemetry_every_ == 0) send_telemetry(m, time_s);
+  if (identify_pending_) {
+    send_identity_item(identify_next_++);
+    identify_pending_ = identify_next_ < identity_items();
+  }
 }
 
 void Firmware::send_telemetry(const link::MotorFrame& frame, float time_s) {

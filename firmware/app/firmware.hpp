@@ -49,6 +49,9 @@ class Firmware {
  private:
   static void on_message(void* context, uint8_t plugin, gnc_log_level level, const char* text);
   void send_hello();
+  // Item `index` of the identity: 0 the hello, then each plugin's info, then each signal's.
+  void send_identity_item(uint32_t index);
+  uint32_t identity_items() const;
   bool flyable(const link::SensorFrame& frame);
   void missed_sample();
   void fly(const link::SensorFrame& frame, bool sample_missed);
@@ -70,6 +73,10 @@ class Firmware {
   uint16_t telemetry_every_ = 0;
   uint64_t telemetry_mask_ = 0;
   uint32_t ticks_ = 0;
+  // An identify in flight is answered one item a tick: the whole list at once (up to ~6 KB)
+  // would hold a polled UART, and the flight loop with it, for half a second.
+  bool identify_pending_ = false;
+  uint32_t identify_next_ = 0;
   link::FrameReader reader_;
   // Kept across ticks, as the simulator keeps its own: what the core leaves unwritten on a
   // tick (the reference after a shutdown) reads as it was, so both logs agree.

@@ -243,12 +243,14 @@ int remote_main(const StationArgs& a) {
   for (const fs::path& rec : r.recordings) fmt::print("wrote {}\n", rec.string());
   std::fflush(stdout);
   if (a.exit_when_done) std::this_thread::sleep_for(1s);  // the pages' last update shows the end
+  // Before anything else: a stop the board never confirmed (also after Ctrl-C, or with the
+  // link down so that it never went out).
+  const bool unconfirmed_stop = !r.events.stop_source.empty() && !r.events.stop_acknowledged;
+  if (unconfirmed_stop)
+    fmt::print(stderr, "gnclab: the board did not acknowledge the emergency stop ({}): check it is powered off\n",
+               r.events.stop_sends ? fmt::format("sent {}x", r.events.stop_sends) : "the link was down: never sent");
   if (r.interrupted) return 128 + interrupts.signal();
-  if (r.events.stop_sends && !r.events.stop_acknowledged) {
-    fmt::print(stderr, "gnclab: the board did not acknowledge the emergency stop: check it is powered off\n");
-    return exit_codes::run_stopped;
-  }
-  return exit_codes::ok;
+  return unconfirmed_stop ? exit_codes::run_stopped : exit_codes::ok;
 }
 
 }  // namespace

@@ -116,21 +116,29 @@ LinkCounts BoardLink::counts() const {
 }
 
 BoardIdentity BoardLink::identity(std::chrono::milliseconds timeout) {
+  // One deadline for the whole identity: a board that keeps sending telemetry but lost one of
+  // its list frames must not keep the caller waiting for ever.
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   BoardIdentity id;
-  while (!link::decode(next_frame(timeout, "hello"), id.hello)) {
+  while (!link::decode(next_frame_until(deadline, "hello"), id.hello)) {
   }
-  read_lists(id, timeout);
+  read_lists(id, deadline);
   return id;
 }
 
-void BoardLink::read_lists(BoardIdentity& id, std::chrono::milliseconds timeout) {
+const link::Frame& BoardLink::next_frame_until(std::chrono::steady_clock::time_point deadline, const char* waiting_for) {
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+  return next_frame(std::max(left, 1ms), waiting_for);
+}
+
+void BoardLink::read_lists(BoardIdentity& id, std::chrono::steady_clock::time_point deadline) {
   link::PluginInfo plugin;
   while (id.plugins.size() < id.hello.plugin_count)
-    if (link::decode(next_frame(timeout, "plugin list"), plugin) && plugin.index == id.plugins.size())
+    if (link::decode(next_frame_until(deadline, "plugin list"), plugin) && plugin.index == id.plugins.size())
       id.plugins.push_back(plugin);
   link::SignalInfo signal;
   while (id.signal_names.size() < id.hello.signal_count) {
-    if (!link::decode(next_frame(timeout, "signal list"), signal) || signal.index != id.signal_names.size())
+    if (!link::decode(next_frame_until(deadline, "signal list"), signal) || signal.index != id.signal_names.size())
       continue;
     id.signal_names.emplace_back(signal.name);
     id.signal_units.emplace_back(signal.unit);
@@ -158,7 +166,7 @@ BoardIdentity BoardLink::boot(const BuiltImage& image, const fs::path& scenario_
     throw Error(fmt::format("the board runs image {:08x} but {} generates {:08x}; rebuild it with gnclab "
                             "firmware build", hello.image_id, scenario_file.string(), image.generated.image_id));
   if (hello.plugin_count != plugin_count) throw Error("the board's plugins are not the scenario's; rebuild the image");
-  read_lists(id, board_boot_timeout);
+  read_lists(id, std::chrono::steady_clock::now() + board_boot_timeout);
   return id;
 }
 

@@ -83,8 +83,8 @@ class BoardLink {
   // reason (its last error text) when it does not boot.
   BoardIdentity boot(const BuiltImage& image, const std::filesystem::path& scenario_file,
                      std::size_t plugin_count);
-  // The hello and lists as they come, each within `timeout` (after a link::Identify, or at
-  // boot); frames of other types meanwhile are passed over. Throws gnc::Error as next_frame.
+  // The hello and lists as they come, all within `timeout` (after a link::Identify, or at
+  // boot); frames of other types meanwhile are passed over. Throws as next_frame.
   BoardIdentity identity(std::chrono::milliseconds timeout);
 
   const ByteStream& stream() const { return *stream_; }
@@ -92,8 +92,9 @@ class BoardLink {
  private:
   // The next frame already received that is neither text nor ack; nullptr when none is.
   const link::Frame* take_buffered();
-  // The plugin and signal lists after `id.hello`.
-  void read_lists(BoardIdentity& id, std::chrono::milliseconds timeout);
+  // The plugin and signal lists after `id.hello`, all before `deadline`.
+  void read_lists(BoardIdentity& id, std::chrono::steady_clock::time_point deadline);
+  const link::Frame& next_frame_until(std::chrono::steady_clock::time_point deadline, const char* waiting_for);
 
   std::unique_ptr<ByteStream> stream_;
   std::filesystem::path log_;  // the board process's output, if it is one

@@ -1,6 +1,7 @@
 #include "firmware/bridge.hpp"
 
 #include <algorithm>
+#include <type_traits>
 #include <fmt/format.h>
 
 #include "core/link/messages.hpp"
@@ -54,11 +55,13 @@ class Bridge final : public BridgedBoard {
 
  private:
   // ---- board -> ground ----
+  // A board on a full line drops its telemetry, never its answers: hello and lists, texts and
+  // acks go out and take the line's time from the frames after them (the credit goes negative).
   template <class Message>
   void up(const Message& m) {
     uint8_t wire[link::max_wire];
     const std::size_t size = link::encode(m, wire, sizeof wire);
-    if (options_.baud && double(size) > line_credit_) {
+    if (options_.baud && std::is_same_v<Message, link::Telemetry> && double(size) > line_credit_) {
       ++counts_.frames_dropped;
       return;
     }

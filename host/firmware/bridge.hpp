@@ -19,8 +19,9 @@ namespace gnc::firmware {
 
 struct BridgeOptions {
   double rate = 1;     // simulated seconds per wall second
-  // The line's speed in baud (8N1: baud / 10 bytes a second), 0: unlimited. Frames beyond it
-  // (with a transmit buffer of `tx_buffer_bytes`) are dropped whole, as a board's UART drops them.
+  // The line's speed in baud (8N1: baud / 10 bytes a second), 0: unlimited. Telemetry frames
+  // beyond it (with a transmit buffer of `tx_buffer_bytes`) are dropped whole; the board's
+  // answers (hello, lists, text, acks) always go, delaying the telemetry after them.
   uint32_t baud = 0;
   std::size_t tx_buffer_bytes = 1024;
 };

@@ -9,7 +9,10 @@
 #include <charconv>
 #include <cstring>
 #include <fmt/format.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <sys/file.h>
+#include <sys/socket.h>
 
 namespace gnc::firmware {
 
@@ -74,6 +77,18 @@ class AsioStream final : public ByteStream {
 
 }  // namespace
 
+void keep_alive(asio::ip::tcp::socket& socket) {
+  // A peer whose host vanished (no FIN, no RST) is found within about 5 s instead of TCP's
+  // default of two hours: the station then reconnects, the bridge takes the next station.
+  error_code ec;
+  socket.set_option(asio::socket_base::keep_alive(true), ec);
+  const int fd = socket.native_handle();
+  const int idle_s = 2, interval_s = 1, probes = 3;
+  ::setsockopt(fd, IPPROTO_TCP, TCP_KEEPIDLE, &idle_s, sizeof idle_s);
+  ::setsockopt(fd, IPPROTO_TCP, TCP_KEEPINTVL, &interval_s, sizeof interval_s);
+  ::setsockopt(fd, IPPROTO_TCP, TCP_KEEPCNT, &probes, sizeof probes);
+}
+
 std::unique_ptr<ByteStream> open_serial(const std::string& device, uint32_t baud) {
   auto io = std::make_unique<asio::io_context>();
   asio::serial_port port(*io);
@@ -127,13 +142,16 @@ std::unique_ptr<ByteStream> connect_tcp(const std::string& host_port, std::chron
   asio::ip::tcp::resolver resolver(*io);
   error_code ec;
   const auto endpoints = resolver.resolve(hp.host, std::to_string(hp.port), ec);
-  if (ec) throw Error(fmt::format("--connect '{}': cannot resolve '{}': {}", host_port, hp.host, ec.message()));
+  // (Not the user's to fix by another command line: a name server away for a while, as the
+  // network the board is on. Retried like a board that does not answer.)
+  if (ec) throw LinkClosed(fmt::format("tcp {}: cannot resolve '{}': {}", host_port, hp.host, ec.message()));
   asio::ip::tcp::socket socket(*io);
   const auto [result, unused] = run_with_timeout(*io, socket, timeout, [&](auto done) {
     asio::async_connect(socket, endpoints, [done](const error_code& e, const asio::ip::tcp::endpoint&) { done(e, 0); });
   });
   if (result) throw LinkClosed(fmt::format("tcp {}: cannot connect: {}", host_port, result.message()));
   socket.set_option(asio::ip::tcp::no_delay(true), ec);  // a stop goes out at once
+  keep_alive(socket);
   return std::make_unique<AsioStream<asio::ip::tcp::socket>>(std::move(io), std::move(socket), "tcp " + host_port);
 }
 

@@ -9,6 +9,8 @@
 #include <memory>
 #include <string>
 
+#include <boost/asio/ip/tcp.hpp>
+
 #include "common/error.hpp"
 
 namespace gnc::firmware {
@@ -37,8 +39,13 @@ class ByteStream {
 std::unique_ptr<ByteStream> open_serial(const std::string& device, uint32_t baud);
 
 // Connects to `host_port` ("HOST:PORT", HOST a name or an address; [v6]:PORT) within
-// `timeout`. Throws gnc::Error when it is malformed; LinkClosed when nothing answers.
+// `timeout` (the name's lookup is the system's, not bounded by it). Throws gnc::Error when it
+// is malformed; LinkClosed when the name does not resolve or nothing answers.
 std::unique_ptr<ByteStream> connect_tcp(const std::string& host_port, std::chrono::milliseconds timeout);
+
+// TCP keepalive probing after 2 s idle, every 1 s, 3 probes: a vanished peer ends the
+// connection in about 5 s.
+void keep_alive(boost::asio::ip::tcp::socket& socket);
 
 // Splits "HOST:PORT" (and "[v6]:PORT"); throws gnc::Error naming `what` when malformed.
 struct HostPort {

@@ -70,17 +70,28 @@ class TcpUplink final : public Uplink {
   bool write(const uint8_t* data, std::size_t size) override {
     if (!client_) return false;
     error_code ec;
-    // Non-blocking: the frame goes out whole, or what did not fit is lost (the station's reader
-    // drops the broken frame at the next delimiter, as it drops a line's noise).
+    // After a frame cut short, a delimiter first: the station's reader drops the broken frame
+    // there instead of gluing it to this one (and losing both).
+    if (broken_frame_) {
+      const uint8_t delimiter = 0;
+      if (client_->write_some(asio::buffer(&delimiter, 1), ec) != 1) return drop(ec);
+      broken_frame_ = false;
+    }
+    // Non-blocking: the frame goes out whole, or what did not fit is lost.
     const std::size_t n = client_->write_some(asio::buffer(data, size), ec);
-    if (ec && ec != asio::error::would_block) client_.reset();
-    return !ec && n == size;
+    if (n > 0 && n < size) broken_frame_ = true;
+    return n == size || drop(ec);
   }
 
   std::string describe() const override { return where_; }
   bool connected() const override { return bool(client_); }
 
  private:
+  bool drop(const error_code& ec) {
+    if (ec && ec != asio::error::would_block) client_.reset();  // gone: the next one may connect
+    return false;
+  }
+
   static HostPort parse_host_port_allowing_zero(const std::string& text) {
     if (text.size() > 2 && text.ends_with(":0")) return {text.substr(0, text.size() - 2), 0};
     return parse_host_port(text, "--tcp");
@@ -98,7 +109,9 @@ class TcpUplink final : public Uplink {
       }
       s.non_blocking(true, ec);
       s.set_option(asio::ip::tcp::no_delay(true), ec);
+      keep_alive(s);  // a station whose host vanished frees the link within seconds
       client_.emplace(std::move(s));
+      broken_frame_ = false;
     }
   }
 
@@ -116,26 +129,34 @@ class TcpUplink final : public Uplink {
   asio::io_context io_;
   asio::ip::tcp::acceptor acceptor_;
   std::optional<asio::ip::tcp::socket> client_;
+  bool broken_frame_ = false;
   std::string where_;
 };
 
 class PtyUplink final : public Uplink {
  public:
   explicit PtyUplink(const fs::path& link_path) : link_(link_path) {
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(link_path)) && !fs::is_symlink(fs::symlink_status(link_path)))
+      throw Error(fmt::format("--pty '{}': the path exists and is not a link; choose another", link_path.string()));
     master_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
-    if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0)
-      throw Error(fmt::format("cannot create a pseudo-terminal: {}", std::strerror(errno)));
+    const char* device = master_ >= 0 && ::grantpt(master_) == 0 && ::unlockpt(master_) == 0 ? ::ptsname(master_) : nullptr;
+    if (!device) {
+      const std::string why = std::strerror(errno);
+      if (master_ >= 0) ::close(master_);
+      throw Error(fmt::format("cannot create a pseudo-terminal: {}", why));
+    }
+    device_ = device;
     termios raw{};
     ::tcgetattr(master_, &raw);
     ::cfmakeraw(&raw);  // no echo, no line editing: the link's bytes pass as they are
     ::tcsetattr(master_, TCSANOW, &raw);
-    device_ = ::ptsname(master_);
-    std::error_code ec;
-    if (fs::exists(fs::symlink_status(link_path)) && !fs::is_symlink(fs::symlink_status(link_path)))
-      throw Error(fmt::format("--pty '{}': the path exists and is not a link; choose another", link_path.string()));
-    fs::remove(link_path, ec);
+    fs::remove(link_path, ec);  // (a link: checked above)
     fs::create_symlink(device_, link_path, ec);
-    if (ec) throw Error(fmt::format("--pty '{}': cannot create the link: {}", link_path.string(), ec.message()));
+    if (ec) {
+      ::close(master_);
+      throw Error(fmt::format("--pty '{}': cannot create the link: {}", link_path.string(), ec.message()));
+    }
   }
   ~PtyUplink() override {
     std::error_code ec;
@@ -153,8 +174,15 @@ class PtyUplink final : public Uplink {
   }
 
   bool write(const uint8_t* data, std::size_t size) override {
-    // The terminal's buffer takes a few KB: beyond that (no reader), frames are dropped.
+    // The terminal's buffer takes a few KB: beyond that (no reader), frames are dropped; after
+    // one cut short, a delimiter first (as over TCP).
+    if (broken_frame_) {
+      const uint8_t delimiter = 0;
+      if (::write(master_, &delimiter, 1) != 1) return false;
+      broken_frame_ = false;
+    }
     const ssize_t n = ::write(master_, data, size);
+    if (n > 0 && n < ssize_t(size)) broken_frame_ = true;
     return n == ssize_t(size);
   }
 
@@ -164,6 +192,7 @@ class PtyUplink final : public Uplink {
  private:
   fs::path link_, device_;
   int master_ = -1;
+  bool broken_frame_ = false;
 };
 
 }  // namespace

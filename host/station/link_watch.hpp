@@ -11,12 +11,14 @@ namespace gnc::station {
 class LinkWatch {
  public:
   using Clock = std::chrono::steady_clock;
-  enum class State { waiting, alive, lost };  // waiting: no frame yet
+  enum class State { waiting, alive, lost };  // waiting: neither a frame nor a connection yet
 
   // `frame_period`: how often the board sends (its telemetry's period), > 0.
   LinkWatch(Clock::duration frame_period, uint32_t lost_after_frames);
 
   void frame(Clock::time_point now);  // one arrived
+  // The link (re)opened and the board answered: the first frame is due within lost_after().
+  void connected(Clock::time_point now) { frame(now); }
   // The state at `now`; counts a change to lost once (losses()).
   State update(Clock::time_point now);
   // The telemetry's period changed (configure_telemetry): lost after as many of the new ones.

@@ -23,6 +23,8 @@ namespace {
 // Restarts recorded apart, at most: a broken board whose ticks keep going back must not fill the
 // disk with folders; its backward frames beyond this are counted as invalid.
 constexpr std::size_t max_recordings = 100;
+constexpr int max_frames_a_pass = 64;
+constexpr auto configure_resend_interval = 500ms;
 
 const char* board_name(uint8_t id) {
   switch (link::BoardId(id)) {
@@ -58,6 +60,9 @@ struct RemoteBoard::State {
   StopResend stop{stop_resend_interval};
   Clock::time_point stop_first_sent{}, start_sent_at{}, interrupted_at{};
   bool start_sent = false, scripted_start_done = false, have_tick = false;
+  bool configure_acked = false;
+  bool restart_possible = false;  // a hello came since the last frame: ticks going back are a restart
+  Clock::time_point configure_sent_at{};
   uint32_t last_tick = 0;
   double last_time_s = 0;
   flight::FirmwareState last_state = flight::FirmwareState::boot;
@@ -66,7 +71,7 @@ struct RemoteBoard::State {
   uint64_t acks = 0, invalid = 0;
   Clock::time_point next_connect{};
   firmware::LinkCounts closed;  // of the links closed so far
-  link::Telemetry telemetry;
+  link::Telemetry telemetry, incoming;  // the last frame recorded; the one being decoded
   std::vector<double> row;
 
   // ---- connecting ----
@@ -77,9 +82,15 @@ struct RemoteBoard::State {
       auto l = std::make_unique<firmware::BoardLink>(
           options.open(), firmware::LinkHandlers{[this](const link::Text& t) { on_text(t); },
                                                  [this](const link::Ack& a) { on_ack(a); }});
+      // A stop waiting for its ack goes out before anything else: not after the identify.
+      if (stop.requested() && !stop.is_acknowledged()) {
+        l->send(link::Stop{});
+        stop_sent(Clock::now());
+      }
       l->send(link::Identify{});
       firmware::BoardIdentity id = l->identity(identify_timeout);
       link = std::move(l);
+      restart_possible = true;  // a hello: the board may have restarted meanwhile
       if (hub && !same_board(identity, id))
         throw Error(fmt::format("another board answered on the {}: image {} ({}) where the station began with image "
                                 "{} ({}); start a new station for it", options.link, Hub::fmt_hex(id.hello.image_id),
@@ -96,10 +107,14 @@ struct RemoteBoard::State {
     return false;
   }
 
+  // Sent again every configure_resend_interval until the board acknowledges it: a board whose
+  // configuration was lost would otherwise never send a frame.
   void configure_telemetry() {
     uint64_t mask = 0;
     for (std::size_t s = 0; s < std::min<std::size_t>(identity.signal_names.size(), 64); ++s) mask |= uint64_t(1) << s;
-    link->send(link::ConfigureTelemetry{uint16_t(every_ticks), mask});
+    configure_acked = false;
+    configure_sent_at = Clock::now();
+    send(link::ConfigureTelemetry{uint16_t(every_ticks), mask});
   }
 
   void first_connection() {
@@ -118,9 +133,11 @@ struct RemoteBoard::State {
     const uint32_t signals = uint32_t(identity.signal_names.size());
     frame_bytes = link::telemetry_max_wire(signals);
     const double line = options.link_bytes_per_s > 0 ? options.link_bytes_per_s : firmware::nano33ble_baud / 10.0;
-    every_ticks = options.telemetry_every_ticks
-                      ? *options.telemetry_every_ticks
-                      : firmware::telemetry_budget(uint32_t(line * 10), rate_hz, signals).every_ticks;
+    every_ticks = std::clamp<uint32_t>(options.telemetry_every_ticks
+                                           ? *options.telemetry_every_ticks
+                                           : firmware::telemetry_budget(uint32_t(std::min(line * 10, 4e9)), rate_hz,
+                                                                        signals).every_ticks,
+                                       1, Hub::max_telemetry_every_ticks);
     watch = LinkWatch(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(every_ticks / rate_hz)),
                       options.lost_after_frames);
     BoardInfo info = board_info(identity, board_name(identity.hello.board));
@@ -139,6 +156,7 @@ struct RemoteBoard::State {
       live.telemetry_frame_bytes = frame_bytes;
     });
     open_recording(out);
+    watch.connected(Clock::now());  // no frame within lost_after of connecting is a lost link too
     configure_telemetry();
     if (options.controller_slot) {
       const auto& plugins = hub->info().plugins;
@@ -173,8 +191,13 @@ struct RemoteBoard::State {
     std::string why;
     if (!try_connect(why)) return;
     ++result.reconnects;
+    watch.connected(now);
     configure_telemetry();
-    hub->update([&](LiveState& live, LinkCounters&) { live.reconnects = result.reconnects; });
+    if (requested_controller && !start_sent) select_controller(*requested_controller);
+    hub->update([&](LiveState& live, LinkCounters&) {
+      live.reconnects = result.reconnects;
+      live.link_state = "alive";
+    });
     text("info", "station", fmt::format("reconnected to the board on the {}", options.link));
   }
 
@@ -203,13 +226,15 @@ struct RemoteBoard::State {
   }
 
   // ---- commands ----
+  // (Sent again on a reconnection before start.)
   void select_controller(unsigned plugin) {
     requested_controller = plugin;
-    send(link::SelectController{uint8_t(plugin)});
+    if (!send(link::SelectController{uint8_t(plugin)}))
+      text("warning", "station", "the controller choice goes to the board when the link is back");
   }
 
   void send_start() {
-    if (!send(link::Start{})) return;
+    if (!send(link::Start{})) return text("warning", "station", "start not sent: the link is down");
     start_sent = true;
     start_sent_at = Clock::now();
     result.events.start_sent_before_tick = last_tick + 1;
@@ -249,23 +274,28 @@ struct RemoteBoard::State {
       });
     }
     if (c.start && !start_sent && !stop.requested()) send_start();
-    if (stop.due(now) && send(link::Stop{})) {
-      stop.sent(now);
-      result.events.stop_sends = stop.sends();
-      hub->update([&](LiveState& live, LinkCounters&) {
-        live.stop_requested = true;
-        live.stop_source = result.events.stop_source;
-        live.stop_sent_before_tick = result.events.stop_sent_before_tick;
-        live.stop_sends = stop.sends();
-      });
-    }
+    if (stop.due(now) && send(link::Stop{})) stop_sent(now);
+    if (link && !configure_acked && now - configure_sent_at >= configure_resend_interval) configure_telemetry();
+  }
+
+  void stop_sent(Clock::time_point now) {
+    stop.sent(now);
+    result.events.stop_sends = stop.sends();
+    if (!hub) return;
+    hub->update([&](LiveState& live, LinkCounters&) {
+      live.stop_requested = true;
+      live.stop_source = result.events.stop_source;
+      live.stop_sent_before_tick = result.events.stop_sent_before_tick;
+      live.stop_sends = stop.sends();
+    });
   }
 
   // ---- frames ----
   void on_ack(const link::Ack& ack) {
     ++acks;
     const bool accepted = ack.status == link::ack_status::accepted;
-    if (ack.command == link::Type::stop && accepted && !stop.is_acknowledged()) {
+    // (An ack of a stop this station never sent, left in a line's buffer, acknowledges nothing.)
+    if (ack.command == link::Type::stop && accepted && stop.sends() > 0 && !stop.is_acknowledged()) {
       stop.acknowledged();
       result.events.stop_acknowledged = true;
       result.events.stop_acknowledged_before_tick = last_tick + 1;
@@ -276,7 +306,9 @@ struct RemoteBoard::State {
       result.events.controller_slot = p.slot;
       hub->update([&](LiveState& live, LinkCounters&) { live.active_controller = p.index; });
       text("info", "station", fmt::format("the board flies with {} '{}'", p.slot, p.id));
-    } else if (ack.command == link::Type::start && accepted) {
+    } else if (ack.command == link::Type::configure_telemetry && accepted) {
+      configure_acked = true;
+    } else if (ack.command == link::Type::start && accepted && start_sent) {
       round_trip_ms = std::chrono::duration<double, std::milli>(Clock::now() - start_sent_at).count();
     } else if (!accepted) {
       text("warning", "station", fmt::format("the board refused command 0x{:02x} (status {})", unsigned(ack.command), ack.status));
@@ -301,31 +333,34 @@ struct RemoteBoard::State {
   }
 
   void on_frame(const link::Frame& f, Clock::time_point now) {
+    if (f.type == link::Type::hello) return on_hello(f);
     if (f.type != link::Type::telemetry) {
-      link::Hello hello;
-      if (f.type == link::Type::hello && link::decode(f, hello) && hello.image_id != identity.hello.image_id)
-        throw Error(fmt::format("another board answered on the {}: image {} where the station began with image {}; "
-                                "start a new station for it", options.link, Hub::fmt_hex(hello.image_id),
-                                Hub::fmt_hex(identity.hello.image_id)));
-      if (f.type != link::Type::hello && f.type != link::Type::plugin_info && f.type != link::Type::signal_info) ++invalid;
+      if (f.type != link::Type::plugin_info && f.type != link::Type::signal_info) ++invalid;
       return;
     }
-    if (!link::decode(f, telemetry)) {
+    link::Telemetry& t = incoming;
+    if (!link::decode(f, t)) {  // (into its own buffer: a frame that fails leaves the last one whole)
       ++invalid;
       return;
     }
-    if (have_tick && telemetry.tick < last_tick) {  // the board restarted: a new flight, a new recording
-      if (result.recordings.size() >= max_recordings) {  // a board whose ticks keep going back: not a flight
+    if (have_tick && t.tick < last_tick) {
+      // A restart shows itself with a hello first (the board's boot, or the identify of a
+      // reconnection); ticks going back without one are a broken frame, not a new flight.
+      if (!restart_possible || result.recordings.size() >= max_recordings) {
         ++invalid;
         return;
       }
       finish_recording();
       open_recording(out / fmt::format("restart-{}", result.recordings.size() + 1));
-      text("warning", "station", fmt::format("the board restarted (tick {} after {}): recording into {}", telemetry.tick,
+      text("warning", "station", fmt::format("the board restarted (tick {} after {}): recording into {}", t.tick,
                                              last_tick, result.recordings.back().string()));
-      start_sent = false;  // the page may start it again; a scripted start is for the first flight only
+      // The page may start the new flight (unless this station sent the emergency stop); a
+      // scripted start was for the first one.
+      start_sent = false;
       scripted_start_done = true;
     }
+    restart_possible = false;
+    telemetry = t;
     const bool was_lost = watch.update(now) == LinkWatch::State::lost;
     watch.frame(now);
     if (was_lost) {
@@ -340,9 +375,28 @@ struct RemoteBoard::State {
     telemetry_row(telemetry, identity.hello.rate_hz, identity.signal_names.size(), row.data());
     hub->publish(row.data());
     if (options.start_at_tick && !scripted_start_done && !start_sent && !stop.requested() &&
-        telemetry.tick >= *options.start_at_tick &&
-        telemetry.state == flight::FirmwareState::waiting_for_start)
+        telemetry.tick >= *options.start_at_tick && telemetry.state == flight::FirmwareState::waiting_for_start)
       send_start();
+  }
+
+  // A hello outside the identify: the board booted again on a link that stayed open (a UART
+  // through an adapter does not close when the board resets), or another board answered.
+  void on_hello(const link::Frame& f) {
+    link::Hello hello;
+    if (!link::decode(f, hello)) {
+      ++invalid;
+      return;
+    }
+    if (hello.image_id != identity.hello.image_id)
+      throw Error(fmt::format("another board answered on the {}: image {} where the station began with image {}; "
+                              "start a new station for it", options.link, Hub::fmt_hex(hello.image_id),
+                              Hub::fmt_hex(identity.hello.image_id)));
+    restart_possible = true;
+    // A board boots with its telemetry off: configure it again (and the controller, before start).
+    if (hello.state == flight::FirmwareState::boot || hello.state == flight::FirmwareState::calibrating) {
+      configure_telemetry();
+      if (requested_controller && !start_sent) select_controller(*requested_controller);
+    }
   }
 
   void publish_status(Clock::time_point now) {
@@ -425,9 +479,14 @@ void RemoteBoard::loop() {
     } else {
       try {
         // Every frame waiting, then the page's commands again: a stop never waits behind a burst.
-        // (A command sent while handling a frame may find the link closed: it is gone then.)
-        for (const link::Frame* f = s.link->poll(20ms); f && s.link; f = s.link ? s.link->poll(0ms) : nullptr)
+        // At most max_frames_a_pass, then the page's commands again: a stop never waits behind
+        // a flood; a wait of 5 ms at most, for a stop from the page. (A command sent while
+        // handling a frame may find the link closed: it is gone then.)
+        for (int n = 0; n < max_frames_a_pass && s.link; ++n) {
+          const link::Frame* f = s.link->poll(n == 0 ? 5ms : 0ms);
+          if (!f) break;
           s.on_frame(*f, Clock::now());
+        }
       } catch (const firmware::LinkClosed& e) {
         s.link_closed(e.what());
       }

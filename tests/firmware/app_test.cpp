@@ -154,26 +154,39 @@ TEST_CASE("firmware app: select_controller picks a compiled-in controller only b
   CHECK(acks[3].status == link::ack_status::not_now);
 }
 
-TEST_CASE("firmware app: identify repeats the hello and lists with the current state, and is acked") {
+TEST_CASE("firmware app: identify repeats the hello and lists, at once before flight, one a tick in flight") {
   const firmware::StaticImage image = image_with(plugins, 4, true);
   FakeHal hal;
   firmware::Firmware fw(hal, image);
   REQUIRE(fw.boot());
+  deliver(fw, link::Identify{});
+  CHECK(hal.sent<link::Hello>().size() == 2);  // before flight: all at once
+  CHECK(hal.sent<link::PluginInfo>().size() == 8);
   deliver(fw, link::SelectController{3});
   deliver(fw, link::Start{});
   for (uint32_t tick = 0; tick < 7; ++tick) deliver(fw, sensors_at(tick));
   deliver(fw, link::Identify{});
+  CHECK(hal.sent<link::Hello>().size() == 2);  // in flight: nothing until the next tick
+  const std::size_t motors_before = hal.sent<link::MotorFrame>().size();
+  for (uint32_t tick = 7; tick < 13; ++tick) deliver(fw, sensors_at(tick));
+  CHECK(hal.sent<link::MotorFrame>().size() == motors_before + 6);
   const std::vector<link::Hello> hello = hal.sent<link::Hello>();
-  REQUIRE(hello.size() == 2);
-  CHECK(hello[1].state == flight::FirmwareState::flying);  // a host joining mid-flight sees it
-  CHECK(hello[1].active_controller == 3);
-  CHECK(hello[1].image_id == hello[0].image_id);
-  CHECK(hal.sent<link::PluginInfo>().size() == 8);
-  CHECK(hal.sent<link::SignalInfo>().size() == 2);
+  REQUIRE(hello.size() == 3);
+  CHECK(hello[2].state == flight::FirmwareState::flying);  // a host joining mid-flight sees it
+  CHECK(hello[2].active_controller == 3);
+  CHECK(hello[2].rate_hz == 100.0f);
+  CHECK(hello[2].image_id == hello[0].image_id);
+  CHECK(hal.sent<link::PluginInfo>().size() == 12);  // 1 + 4 + 1 items over the next 6 ticks
+  CHECK(hal.sent<link::SignalInfo>().size() == 3);
+  // Each of those ticks sent its motor frame first, then one item.
+  std::vector<link::Type> order;
+  for (const auto& [type, payload] : hal.frames) order.push_back(type);
+  CHECK(order[order.size() - 2] == link::Type::motors);
+  CHECK(order.back() == link::Type::signal_info);
   const std::vector<link::Ack> acks = hal.sent<link::Ack>();
-  REQUIRE(acks.size() == 3);
-  CHECK(acks[2].command == link::Type::identify);
-  CHECK(acks[2].status == link::ack_status::accepted);
+  REQUIRE(acks.size() == 4);
+  CHECK(acks[3].command == link::Type::identify);
+  CHECK(acks[3].status == link::ack_status::accepted);
 }
 
 TEST_CASE("firmware app: a stop command turns the motors off at once") {

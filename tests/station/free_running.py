@@ -3,9 +3,10 @@
 The board is the demo's SITL image under `gnclab firmware bridge` (the simulator flies it in
 lockstep, paced to the wall clock; its link to the station looks like a real board's, at the
 nano33ble's 115200 baud). Cases:
-  tcp        --connect through a proxy that injects random bytes, loses every frame for 1.5 s
-             (link lost, then back) and drops the board's first acknowledgement of the stop
-             (the station must send it again); Ctrl-C sends the stop. The recording holds what
+  tcp        --connect through a proxy that drops the station's first configure_telemetry (it
+             must send it again, or no telemetry would ever come), injects random bytes, loses
+             every frame for 1.5 s (link lost, then back) and drops the board's first
+             acknowledgement of the stop (the station must send it again); Ctrl-C sends the stop. The recording holds what
              the board flew: each of its records equals the bridge's log at that tick; the
              motor commands are 0 in every frame after the acknowledged stop.
   serial     --serial on the bridge's pseudo-terminal; a second station on the same device is
@@ -148,7 +149,7 @@ class FlakyLink:
         self.server = socket.create_server(("127.0.0.1", 0))
         self.port = self.server.getsockname()[1]
         self.first_telemetry = None
-        self.dropped_stop_acks = self.lost_frames = self.garbage_bytes = 0
+        self.dropped_stop_acks = self.dropped_configures = self.lost_frames = self.garbage_bytes = 0
         threading.Thread(target=self.serve, daemon=True).start()
 
     def serve(self):
@@ -158,7 +159,10 @@ class FlakyLink:
         pending, rng = b"", random.Random(7)
         garbage_sent = False
         while True:
-            data = board.recv(4096)
+            try:
+                data = board.recv(4096)
+            except OSError:  # the station went, and its pump closed this side
+                data = b""
             if not data:
                 ground.close()
                 return
@@ -186,14 +190,24 @@ class FlakyLink:
                 except OSError:  # the station ended
                     return
 
-    @staticmethod
-    def pump_up(ground, board):
+    def pump_up(self, ground, board):
+        pending = b""
         while True:
-            data = ground.recv(4096)
+            try:
+                data = ground.recv(4096)
+            except OSError:
+                data = b""
             if not data:
                 board.close()
                 return
-            board.sendall(data)
+            pending += data
+            *frames, pending = pending.split(b"\0")
+            for f in frames:
+                raw = cobs_decode(f)
+                if raw and len(raw) >= 4 and raw[1] == 0x04 and not self.dropped_configures:  # the first configure
+                    self.dropped_configures += 1
+                    continue
+                board.sendall(f + b"\0")
 
 
 if case == "tcp":
@@ -209,6 +223,8 @@ if case == "tcp":
     finish(br, 3)  # the stop in the air: the vehicle falls, as it would
     events = json.load(open(os.path.join(out, "station", "station.json")))
     stop, lk = events["stop"], events["link"]
+    if link.dropped_configures != 1:
+        fail("the proxy dropped no configure_telemetry")
     if not stop["acknowledged"] or stop["sends"] < 2 or link.dropped_stop_acks != 1:
         fail(f"the stop was not sent again after its lost ack: {stop}, {link.dropped_stop_acks} acks dropped")
     if lk["losses"] < 1 or lk["rejected"] < 1 or lk["telemetry_missed"] < 10:
@@ -218,7 +234,7 @@ if case == "tcp":
         fail("no link-lost message")
     records, after = check_recording_is_the_flight(os.path.join(out, "station", "log.ulg"), os.path.join(out, "bridge"),
                                                    stop["sent_before_tick"], lk["telemetry_every_ticks"])
-    print(f"tcp: {records} records equal to the board's flight; link lost {lk['losses']}x ({link.lost_frames} frames "
+    print(f"tcp: the first configure_telemetry lost and sent again; {records} records equal to the board's flight; link lost {lk['losses']}x ({link.lost_frames} frames "
           f"lost, {lk['telemetry_missed']} telemetry frames missed), {lk['rejected']} frames rejected after "
           f"{link.garbage_bytes} bytes of noise; stop sent {stop['sends']}x (first ack lost), acknowledged; "
           f"motors 0 in all {after} frames after it")

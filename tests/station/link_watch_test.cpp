@@ -32,6 +32,9 @@ TEST_CASE("station: the link is lost after N frame periods without a frame, and 
   CHECK(watch.update(t0 + 5s + 100ms) == LinkWatch::State::alive);
   CHECK(watch.update(t0 + 6s) == LinkWatch::State::lost);
   CHECK(watch.losses() == 2);
+  LinkWatch silent(25ms, 10);
+  silent.connected(t0);  // a board that answered its identify but never sends telemetry
+  CHECK(silent.update(t0 + 251ms) == LinkWatch::State::lost);
   watch.frame(t0 + 7s);
   watch.set_frame_period(100ms);  // the page slowed the telemetry: lost after 10 of the new periods
   CHECK(watch.update(t0 + 7s + 900ms) == LinkWatch::State::alive);

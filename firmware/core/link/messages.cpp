@@ -235,7 +235,7 @@ bool decode(const Frame& f, Hello& m) {
     r.str(m.scenario, sizeof m.scenario);
     m.state = flight::FirmwareState(state);
     return in_range(state, flight::firmware_state_count) && m.signal_count <= max_signals &&
-           m.rate_hz > 0.0f && m.rate_hz <= limits::rate_hz &&
+           m.rate_hz >= 1.0f && m.rate_hz <= limits::rate_hz &&
            (m.estimated_fields >> GNC_STATE_COUNT) == 0;
   });
 }

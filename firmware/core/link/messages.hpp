@@ -15,7 +15,8 @@
 // Host -> board: start, stop (emergency: motors off at once, for good), select_controller (one
 // of the compiled-in controllers, before flight), configure_telemetry, sensors (one flight tick
 // of processor-in-the-loop: the board replies with one `motors` frame), identify (the board
-// sends its hello and lists again: a host that connects to a running board learns what it is).
+// sends its hello and lists again: a host that connects to a running board learns what it is;
+// in flight one item a flight tick).
 // Board -> host: hello (after boot, then plugin_info and signal_info for each plugin and debug
 // signal), motors, telemetry, text (boot errors, plugin messages), ack (for every command).
 #pragma once
@@ -56,7 +57,7 @@ inline constexpr float velocity_m_s = 1000.0f;  // 3 x the speed of sound
 inline constexpr float thrust_N = 10000.0f;     // the motors' thrust (a 0.6 kg quad: ~2 N each)
 inline constexpr float plugin_output = 3.4028235e38f;  // the largest float: finite is enough
 inline constexpr uint16_t pulse_us = 2500;      // ESC pulse (1000 stop .. 2000 full)
-inline constexpr float rate_hz = 100000.0f;     // a flight loop's rate (the thesis flies 119 Hz)
+inline constexpr float rate_hz = 100000.0f;     // a flight loop's rate, >= 1 Hz (the thesis flies 119 Hz)
 }  // namespace limits
 
 enum class Type : uint8_t {
