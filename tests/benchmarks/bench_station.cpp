@@ -207,11 +207,14 @@ void free_running(const scenario::Scenario& base, const firmware::BuiltImage& im
   const double wall_s = std::chrono::duration<double>(stopped - first).count();
   const double frames_per_s = double(r.telemetry.frames) / wall_s;
   fmt::print("free-running {} board at rate {:g}x, telemetry every tick ({} channels): {:.0f} frames/s, {:.1f} KB/s "
-             "({} frames, {} missed, {} rejected; {}); stop acknowledged {:.3f} ms after it was sent{}\n",
+             "({} frames, {} missed, {} rejected; {}); {}\n",
              label, rate, station.hub().info().channels.size(), frames_per_s,
              double(r.telemetry.bytes) / wall_s / 1000, r.telemetry.frames, r.telemetry.missed, link.rejected,
              rate > 1000 ? std::string("unpaced: the bridge's lockstep flight is the limit")
-                         : fmt::format("the board sends {:.0f} frames/s", sc.flight.rate_hz * rate), link.last_ack_round_trip_ms, r.events.stop_acknowledged ? "" : " (NOT acknowledged)");
+                         : fmt::format("the board sends {:.0f} frames/s", sc.flight.rate_hz * rate),
+             r.events.stop_acknowledged
+                 ? fmt::format("stop acknowledged {:.3f} ms after it was sent", link.last_ack_round_trip_ms)
+                 : std::string("the flight ended before the stop's ack came back (unpaced: not a latency)"));
 }
 
 }  // namespace
