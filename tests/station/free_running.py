@@ -210,6 +210,22 @@ class FlakyLink:
                 board.sendall(f + b"\0")
 
 
+def board_then_gone(after_s):
+    """A bridge on a fixed free port, a station connected to it; the bridge killed after
+    `after_s` (the board vanishes mid-flight: its SITL program ends with its link)."""
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    br, _ = bridge("bridge1", f"127.0.0.1:{port}")
+    st = station("station", ["--connect", f"127.0.0.1:{port}"])
+    wait_for(st, r"on the sitl board over")
+    time.sleep(after_s)
+    br.kill()
+    br.wait()
+    return st, port
+
+
 if case == "tcp":
     br, where = bridge("bridge", "127.0.0.1:0")
     link = FlakyLink(where)
@@ -259,16 +275,7 @@ elif case == "serial":
     print(f"serial: flew over the pseudo-terminal (started before tick {events['start_sent_before_tick']}, stop "
           f"acknowledged); a second station was refused: {refused}")
 elif case == "reconnect":
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    br, _ = bridge("bridge1", f"127.0.0.1:{port}")
-    st = station("station", ["--connect", f"127.0.0.1:{port}"])
-    wait_for(st, r"on the sitl board over")
-    time.sleep(3)
-    br.kill()  # the board vanishes mid-flight (its SITL program ends with its link)
-    br.wait()
+    st, port = board_then_gone(3)
     time.sleep(1.5)
     br2, _ = bridge("bridge2", f"127.0.0.1:{port}")
     deadline = time.time() + 30
@@ -290,16 +297,7 @@ elif case == "reconnect":
         print(f"reconnect: {log}: {frames.group(1)} frames")
     print(f"reconnect: the station reconnected {events['link']['reconnects']}x to the restarted board")
 elif case == "another":
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    br, _ = bridge("bridge1", f"127.0.0.1:{port}")
-    st = station("station", ["--connect", f"127.0.0.1:{port}"])
-    wait_for(st, r"on the sitl board over")
-    time.sleep(2)
-    br.kill()
-    br.wait()
+    st, port = board_then_gone(2)
     br2, _ = bridge("bridge2", f"127.0.0.1:{port}", flies=("scenarios/faults/faulty_esc_free_flight.toml", other_image))
     finish(st, 1)
     br2.kill()
