@@ -4,6 +4,7 @@
 # (gnclab firmware bridge) over TCP and a pseudo-terminal.
 gnc_label_tests(quick)
 gnc_add_test(test_station SOURCES access_test.cpp sample_ring_test.cpp pacer_test.cpp hub_test.cpp link_watch_test.cpp
+  remote_board_test.cpp
   server_test.cpp LIBS gnclab_station)
 
 set(here "${CMAKE_CURRENT_SOURCE_DIR}")
