@@ -140,11 +140,19 @@ std::unique_ptr<ByteStream> connect_tcp(const std::string& host_port, std::chron
   const HostPort hp = parse_host_port(host_port, "--connect");
   auto io = std::make_unique<asio::io_context>();
   asio::ip::tcp::resolver resolver(*io);
-  error_code ec;
-  const auto endpoints = resolver.resolve(hp.host, std::to_string(hp.port), ec);
+  asio::ip::tcp::resolver::results_type endpoints;
+  const auto [resolved, unused_size] = run_with_timeout(*io, resolver, timeout, [&](auto done) {
+    resolver.async_resolve(hp.host, std::to_string(hp.port),
+                           [&endpoints, done](const error_code& e, asio::ip::tcp::resolver::results_type r) {
+                             endpoints = std::move(r);
+                             done(e, 0);
+                           });
+  });
   // (Not the user's to fix by another command line: a name server away for a while, as the
   // network the board is on. Retried like a board that does not answer.)
-  if (ec) throw LinkClosed(fmt::format("tcp {}: cannot resolve '{}': {}", host_port, hp.host, ec.message()));
+  if (resolved)
+    throw LinkClosed(fmt::format("tcp {}: cannot resolve '{}': {}", host_port, hp.host, resolved.message()));
+  error_code ec;
   asio::ip::tcp::socket socket(*io);
   const auto [result, unused] = run_with_timeout(*io, socket, timeout, [&](auto done) {
     asio::async_connect(socket, endpoints, [done](const error_code& e, const asio::ip::tcp::endpoint&) { done(e, 0); });

@@ -38,9 +38,9 @@ class ByteStream {
 // to do: it does not exist, no permission, in use, a baud the port refuses.
 std::unique_ptr<ByteStream> open_serial(const std::string& device, uint32_t baud);
 
-// Connects to `host_port` ("HOST:PORT", HOST a name or an address; [v6]:PORT) within
-// `timeout` (the name's lookup is the system's, not bounded by it). Throws gnc::Error when it
-// is malformed; LinkClosed when the name does not resolve or nothing answers.
+// Looks `host_port` up ("HOST:PORT", HOST a name or an address; [v6]:PORT) and connects, each
+// within `timeout`. Throws gnc::Error when it is malformed; LinkClosed when the name does not
+// resolve or nothing answers.
 std::unique_ptr<ByteStream> connect_tcp(const std::string& host_port, std::chrono::milliseconds timeout);
 
 // TCP keepalive probing after 2 s idle, every 1 s, 3 probes: a vanished peer ends the

@@ -96,6 +96,7 @@
     c.replaceChildren();
     channels.forEach((ch, i) => {
       if (i === 0) return;  // time is the x axis
+      if (S.free && ch.name.startsWith("truth.")) return;  // a board on its own knows no truth
       const label = document.createElement("label");
       label.dataset.name = ch.name;
       const box = document.createElement("input");

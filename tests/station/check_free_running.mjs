@@ -1,7 +1,8 @@
 // check_free_running.mjs URL BRIDGE_PID OUT_DIR: the station's page for a board that flies on its
 // own (gnclab station --connect to gnclab firmware bridge) in Debian's headless chromium: the
-// hello names the link; a channel picked is plotted from the telemetry; the page's telemetry
-// rate reaches the board (its frames come that much less often); the bridge frozen (SIGSTOP)
+// hello names the link; no truth channel is offered; a channel picked is plotted from the
+// telemetry; the page's telemetry rate reaches the board (its frames come that much less
+// often); the bridge frozen (SIGSTOP)
 // shows "link lost" after the stated frame periods, and thawed, the link is alive again;
 // the space key sends the emergency stop and the board acknowledges it. Screenshots:
 // OUT_DIR/free_running.png (flying) and OUT_DIR/link_lost.png.
@@ -24,7 +25,8 @@ try {
   const hello = await page.evaluate(() => window.station.hello);
   if (!hello.link.startsWith("tcp ")) fail(`the hello's link: ${hello.link}`);
   if (await page.$eval("#every", e => e.closest("tr").hidden)) fail("no telemetry rate control");
-  console.log(`hello: ${hello.board} over the ${hello.link}, ${hello.plugins.length} plugins`);
+  if (await page.$('input[data-channel="truth.z"]')) fail("truth offered for a board that has none");
+  console.log(`hello: ${hello.board} over the ${hello.link}, ${hello.plugins.length} plugins; no truth channels offered`);
 
   await page.click('input[data-channel="reference.z"]');
   await page.click('input[data-channel="motor1.thrust_N"]');
