@@ -36,6 +36,21 @@ LinkHandlers with_defaults(LinkHandlers handlers) {
 
 }  // namespace
 
+link::BoardId link_id(Board board) {
+  switch (board) {
+    case Board::sitl: return link::BoardId::sitl;
+    case Board::qemu_an386: return link::BoardId::qemu_an386;
+    case Board::nano33ble: return link::BoardId::nano33ble;
+  }
+  return link::BoardId::sitl;
+}
+
+std::optional<Board> board_of(uint8_t id) {
+  for (Board b : {Board::sitl, Board::qemu_an386, Board::nano33ble})
+    if (uint8_t(link_id(b)) == id) return b;
+  return std::nullopt;
+}
+
 BoardLink::BoardLink(std::unique_ptr<ByteStream> stream, LinkHandlers handlers)
     : stream_(std::move(stream)), handlers_(with_defaults(std::move(handlers))) {}
 
@@ -158,8 +173,7 @@ BoardIdentity BoardLink::boot(const BuiltImage& image, const fs::path& scenario_
   }
   BoardIdentity id;
   id.hello = hello;
-  const link::BoardId expected = image.board == Board::sitl ? link::BoardId::sitl : link::BoardId::qemu_an386;
-  if (hello.board != uint8_t(expected))
+  if (hello.board != uint8_t(link_id(image.board)))
     throw Error(fmt::format("the image answers as board {} where {} was started; rebuild it", hello.board,
                             board_name(image.board)));
   if (hello.image_id != image.generated.image_id)

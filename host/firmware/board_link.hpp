@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,10 @@ class BoardLink {
   std::size_t at_ = 0, got_ = 0;
   std::size_t wire_bytes_ = 0, frame_wire_bytes_ = 0;
 };
+
+// How a board names itself in its hello (link::BoardId), and back; nullopt for an id no board has.
+link::BoardId link_id(Board board);
+std::optional<Board> board_of(uint8_t link_board_id);
 
 // The QEMU command line of a processor-in-the-loop run (exposed for the README and tests).
 std::vector<std::string> qemu_command(const std::filesystem::path& elf,

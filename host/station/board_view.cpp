@@ -1,6 +1,8 @@
 #include "station/board_view.hpp"
 
 #include <fmt/format.h>
+
+#include "common/error.hpp"
 #include <limits>
 #include <string_view>
 
@@ -35,6 +37,17 @@ std::string printable(std::string_view text) {
   for (char& c : out)
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
   return out;
+}
+
+unsigned controller_index(const BoardInfo& info, const std::string& slot) {
+  std::string slots;
+  for (const PluginEntry& p : info.plugins) {
+    if (!p.is_controller()) continue;
+    if (p.slot == slot) return p.index;
+    slots += fmt::format("{}'{}'", slots.empty() ? "" : " and ", p.slot);
+  }
+  throw Error(fmt::format("--controller '{}': the image has no controller in that slot; its controllers are in {}",
+                          slot, slots));
 }
 
 const char* level_name(int level) {

@@ -22,6 +22,10 @@ std::vector<Channel> sample_channels(const std::vector<Channel>& signals);
 // channels, flight rate); the caller adds the flight's settings.
 BoardInfo board_info(const firmware::BoardIdentity& id, std::string board_name);
 const char* role_name(link::Role role);
+// The plugin index of the controller in `slot` ("controller", "recovery_controller"): what
+// --controller SLOT selects. Throws gnc::Error naming the board's controller slots when none is
+// there.
+unsigned controller_index(const BoardInfo& info, const std::string& slot);
 // A board's text for a terminal: control characters (an escape sequence from a hostile or
 // broken board) shown as '?'. (The page shows text as text: no need there.)
 std::string printable(std::string_view board_text);

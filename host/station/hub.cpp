@@ -54,7 +54,7 @@ void Hub::request_stop(const std::string& source) {
 
 bool Hub::request_select_controller(unsigned plugin) {
   const bool controller = std::any_of(info_.plugins.begin(), info_.plugins.end(), [&](const PluginEntry& p) {
-    return p.index == plugin && (p.role == "controller" || p.role == "recovery_controller");
+    return p.index == plugin && p.is_controller();
   });
   if (!controller) return false;
   {

@@ -22,6 +22,7 @@ namespace gnc::station {
 struct PluginEntry {
   unsigned index = 0;
   std::string role, slot, id;
+  bool is_controller() const { return role == "controller" || role == "recovery_controller"; }
 };
 struct Channel {
   std::string name, unit;

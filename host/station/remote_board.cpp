@@ -26,15 +26,6 @@ constexpr std::size_t max_recordings = 100;
 constexpr int max_frames_a_pass = 64;
 constexpr auto configure_resend_interval = 500ms;
 
-const char* board_name(uint8_t id) {
-  switch (link::BoardId(id)) {
-    case link::BoardId::sitl: return "sitl";
-    case link::BoardId::qemu_an386: return "qemu-an386";
-    case link::BoardId::nano33ble: return "nano33ble";
-  }
-  return "unknown";
-}
-
 bool same_board(const firmware::BoardIdentity& a, const firmware::BoardIdentity& b) {
   if (a.hello.image_id != b.hello.image_id || a.plugins.size() != b.plugins.size() || a.signal_names != b.signal_names)
     return false;
@@ -109,6 +100,11 @@ struct RemoteBoard::State {
 
   // Sent again every configure_resend_interval until the board acknowledges it: a board whose
   // configuration was lost would otherwise never send a frame.
+  // How often the board sends a telemetry frame, at its flight rate.
+  Clock::duration frame_period() const {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(every_ticks / identity.hello.rate_hz));
+  }
+
   void configure_telemetry() {
     uint64_t mask = 0;
     for (std::size_t s = 0; s < std::min<std::size_t>(identity.signal_names.size(), 64); ++s) mask |= uint64_t(1) << s;
@@ -138,9 +134,9 @@ struct RemoteBoard::State {
                                            : firmware::telemetry_budget(uint32_t(std::min(line * 10, 4e9)), rate_hz,
                                                                         signals).every_ticks,
                                        1, Hub::max_telemetry_every_ticks);
-    watch = LinkWatch(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(every_ticks / rate_hz)),
-                      options.lost_after_frames);
-    BoardInfo info = board_info(identity, board_name(identity.hello.board));
+    watch = LinkWatch(frame_period(), options.lost_after_frames);
+    const std::optional<firmware::Board> kind = firmware::board_of(identity.hello.board);
+    BoardInfo info = board_info(identity, kind ? firmware::board_name(*kind) : "unknown");
     info.link = options.link;
     info.link_bytes_per_s = line;
     info.flight_rate_hz = rate_hz;
@@ -158,15 +154,7 @@ struct RemoteBoard::State {
     open_recording(out);
     watch.connected(Clock::now());  // no frame within lost_after of connecting is a lost link too
     configure_telemetry();
-    if (options.controller_slot) {
-      const auto& plugins = hub->info().plugins;
-      const auto chosen = std::find_if(plugins.begin(), plugins.end(), [&](const PluginEntry& p) {
-        return p.slot == *options.controller_slot && (p.role == "controller" || p.role == "recovery_controller");
-      });
-      if (chosen == plugins.end())
-        throw Error(fmt::format("--controller '{}': the board has no controller in that slot", *options.controller_slot));
-      select_controller(chosen->index);
-    }
+    if (options.controller_slot) select_controller(controller_index(hub->info(), *options.controller_slot));
   }
 
   void open_recording(const fs::path& folder) {
@@ -265,8 +253,7 @@ struct RemoteBoard::State {
     if (c.telemetry_every_ticks && *c.telemetry_every_ticks != every_ticks) {
       every_ticks = *c.telemetry_every_ticks;
       recording->set_every_ticks(every_ticks);
-      watch.set_frame_period(std::chrono::duration_cast<Clock::duration>(
-          std::chrono::duration<double>(every_ticks / identity.hello.rate_hz)));
+      watch.set_frame_period(frame_period());
       configure_telemetry();
       hub->update([&](LiveState& live, LinkCounters&) {
         live.telemetry_every_ticks = every_ticks;

@@ -35,16 +35,7 @@ class LinkStation final : public StationBoard {
         lockstep_(sc, image, logs,
                   {[this](const link::Text& text) { on_text(text); }, [this](const link::Ack& ack) { on_ack(ack); }}) {
     boot(image);
-    if (options.controller_slot) {
-      const auto chosen = std::find_if(hub_->info().plugins.begin(), hub_->info().plugins.end(), [&](const PluginEntry& p) {
-        return p.slot == *options.controller_slot && (p.role == "controller" || p.role == "recovery_controller");
-      });
-      if (chosen == hub_->info().plugins.end())
-        throw Error(fmt::format("--controller '{}': the image has no controller in that slot; its controllers are in "
-                                "'controller'{}", *options.controller_slot,
-                                scenario_.recovery_controller ? " and 'recovery_controller'" : ""));
-      select_controller(chosen->index);
-    }
+    if (options.controller_slot) select_controller(controller_index(hub_->info(), *options.controller_slot));
   }
 
   Hub& hub() override { return *hub_; }

@@ -159,10 +159,7 @@ class FlakyLink:
         pending, rng = b"", random.Random(7)
         garbage_sent = False
         while True:
-            try:
-                data = board.recv(4096)
-            except OSError:  # the station went, and its pump closed this side
-                data = b""
+            data = self.receive(board)
             if not data:
                 ground.close()
                 return
@@ -190,13 +187,18 @@ class FlakyLink:
                 except OSError:  # the station ended
                     return
 
+    @staticmethod
+    def receive(sock):
+        """What came, b"" when the other side is gone (or this pump's partner closed it)."""
+        try:
+            return sock.recv(4096)
+        except OSError:
+            return b""
+
     def pump_up(self, ground, board):
         pending = b""
         while True:
-            try:
-                data = ground.recv(4096)
-            except OSError:
-                data = b""
+            data = self.receive(ground)
             if not data:
                 board.close()
                 return

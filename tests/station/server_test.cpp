@@ -42,6 +42,18 @@ struct Fixture {
   asio::io_context io;
   std::string host() const { return "127.0.0.1:" + std::to_string(server.port()); }
 
+  // The first command of that kind a page's message brings to the hub (it arrives on the
+  // server's thread), within 10 s.
+  template <class T>
+  std::optional<T> next_command(std::optional<T> Hub::Commands::*kind) {
+    std::optional<T> got;
+    for (int i = 0; i < 200 && !got; ++i) {
+      hub.wait_for_command(Hub::Clock::now() + std::chrono::milliseconds(50));
+      got = hub.take_commands().*kind;
+    }
+    return got;
+  }
+
   http::response<http::string_body> get(const std::string& target, std::optional<std::string> origin = {},
                                         std::optional<std::string> host_header = {}) {
     tcp::socket socket(io);
@@ -165,12 +177,7 @@ TEST_CASE("station: the controlling page chooses a controller by its plugin inde
   }
   CHECK(!f.hub.take_commands().select_controller);
   first->write(asio::buffer(std::string(R"({"type":"select_controller","index":1})")));
-  std::optional<unsigned> chosen;
-  for (int i = 0; i < 200 && !chosen; ++i) {
-    f.hub.wait_for_command(Hub::Clock::now() + std::chrono::milliseconds(50));
-    chosen = f.hub.take_commands().select_controller;
-  }
-  CHECK(chosen == 1u);
+  CHECK(f.next_command(&Hub::Commands::select_controller) == 1u);
 }
 
 TEST_CASE("station: the controlling page sets a free-running board's telemetry rate; a bad one or a lockstep board's is refused") {
@@ -198,12 +205,7 @@ TEST_CASE("station: the controlling page sets a free-running board's telemetry r
   }
   CHECK(!f.hub.take_commands().telemetry_every_ticks);
   first->write(asio::buffer(std::string(R"({"type":"configure_telemetry","every_ticks":6})")));
-  std::optional<uint32_t> every;
-  for (int i = 0; i < 200 && !every; ++i) {
-    f.hub.wait_for_command(Hub::Clock::now() + std::chrono::milliseconds(50));
-    every = f.hub.take_commands().telemetry_every_ticks;
-  }
-  CHECK(every == 6u);
+  CHECK(f.next_command(&Hub::Commands::telemetry_every_ticks) == 6u);
 }
 
 TEST_CASE("station: samples published by the flight arrive in the page's updates") {
